@@ -34,7 +34,7 @@ aerohopf_module(sundials
 
 aerohopf_module(structure
   SOURCES structure/plate_fe.cpp structure/modal_model.cpp structure/mode_files.cpp
-          structure/structure_options.cpp
+          structure/structure_options.cpp structure/structural_model.cpp structure/pitch_plunge.cpp
   PUBLIC_DEPS aerohopf::core aerohopf::grid)
 
 aerohopf_module(flow
@@ -43,8 +43,9 @@ aerohopf_module(flow
   PUBLIC_DEPS aerohopf::grid aerohopf::linalg aerohopf::sundials)
 
 aerohopf_module(coupling
-  SOURCES coupling/cvt.cpp
-  PUBLIC_DEPS aerohopf::core)
+  SOURCES coupling/cvt.cpp coupling/mesh_motion.cpp coupling/surface_modes.cpp coupling/generalized_forces.cpp
+          coupling/aeroelastic_system.cpp
+  PUBLIC_DEPS aerohopf::core aerohopf::flow aerohopf::structure)
 
 # Umbrella target for users: aerohopf::aerohopf links every module.
 add_library(aerohopf_all INTERFACE)

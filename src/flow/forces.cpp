@@ -2,57 +2,119 @@
 
 #include <cmath>
 
+#include "aerohopf/core/dual.hpp"
 #include "aerohopf/flow/muscl.hpp"
 #include "aerohopf/grid/face_cells.hpp"
 
 namespace aerohopf::flow {
+
+namespace {
+
+/// The cells a wall face's pressure is reconstructed from: the two interior cells nearest the
+/// wall (c0 nearest) and the first ghost beyond it, as block cell coordinates.
+struct WallStencil {
+  grid::Ijk c0, c1, g0;
+  bool at_max = false;
+};
+
+WallStencil wall_stencil(const grid::Ijk& fc, int n, bool at_max) {
+  WallStencil s{fc, fc, fc, at_max};
+  if (at_max) {
+    s.c0[n] -= 1;
+    s.c1[n] -= 2;
+  } else {
+    s.c1[n] += 1;
+    s.g0[n] -= 1;
+  }
+  return s;
+}
+
+/// Face pressure from conserved states: MUSCL towards the wall (order 2) or the nearest cell.
+template <class T>
+T face_pressure(const Cons<T>& u1, const Cons<T>& u0, const Cons<T>& ug, int order, const MusclParams& mp) {
+  if (order != 2) return to_primitive(u0)[4];
+  return muscl_face(to_primitive(u1), to_primitive(u0), to_primitive(ug), mp)[4];
+}
+
+/// Calls f(b, patch normal dir, face cell, stencil) for every wall face, in a fixed order.
+template <class F>
+void for_each_wall_face(const EulerSystem& sys, const F& f) {
+  for (int b = 0; b < static_cast<int>(sys.grid().blocks.size()); ++b)
+    for (const auto& p : sys.grid().blocks[b].patches()) {
+      if (p.type != grid::BcType::Wall) continue;
+      const int n = p.range.normal_dir();
+      const bool at_max = p.range.begin[n] != 0;
+      grid::for_each_face_cell(p.range, [&](const grid::Ijk& fc) { f(b, n, fc, wall_stencil(fc, n, at_max)); });
+    }
+}
+
+Cons<double> cons_at(const grid::CellField& field, const grid::Ijk& c) {
+  const double* u = field.at(c);
+  return {u[0], u[1], u[2], u[3], u[4]};
+}
+
+}  // namespace
 
 std::vector<WallFace> wall_faces(const EulerSystem& sys, const double* w) {
   sys.load_state(w);
   std::vector<WallFace> out;
   const double pinf = pressure(sys.free_stream());
   const MusclParams mp{sys.options().kappa, sys.options().limiter_eps};
-  for (int b = 0; b < static_cast<int>(sys.grid().blocks.size()); ++b) {
+  for_each_wall_face(sys, [&](int b, int n, const grid::Ijk& fc, const WallStencil& st) {
     const grid::Block& blk = sys.grid().blocks[b];
-    const auto& m = sys.geometry()[b].metrics;
     const auto& field = sys.state_field()[b];
-    for (const auto& p : blk.patches()) {
-      if (p.type != grid::BcType::Wall) continue;
-      const int n = p.range.normal_dir();
-      const bool at_max = p.range.begin[n] != 0;
-      grid::for_each_face_cell(p.range, [&](const grid::Ijk& fc) {
-        // Interior cells next to the wall, nearest first, and the ghost beyond it.
-        grid::Ijk c0 = fc, c1 = fc, g0 = fc;
-        if (at_max) {
-          c0[n] -= 1;
-          c1[n] -= 2;
-        } else {
-          c1[n] += 1;
-          g0[n] -= 1;
-        }
-        const auto prim = [&](const grid::Ijk& c) {
-          const double* u = field.at(c);
-          return to_primitive(Cons<double>{u[0], u[1], u[2], u[3], u[4]});
-        };
-        const Cons<double> face = sys.options().order == 2 ? muscl_face(prim(c1), prim(c0), prim(g0), mp) : prim(c0);
-        WallFace wf;
-        wf.block = b;
-        wf.face = fc;
-        wf.dir = n;
-        const Vec3& S = m.area(n, fc);
-        const Vec3 A_out = at_max ? S : Vec3(-S);  // out of the flow, into the body
-        grid::Ijk e1{0, 0, 0}, e2{0, 0, 0};
-        e1[(n + 1) % 3] = 1;
-        e2[(n + 2) % 3] = 1;
-        wf.centre = 0.25 * (blk.x(fc) + blk.x(grid::operator+(fc, e1)) + blk.x(grid::operator+(fc, e2)) +
-                            blk.x(grid::operator+(grid::operator+(fc, e1), e2)));
-        wf.p = face[4];
-        wf.cp = 2.0 * (wf.p - pinf);
-        wf.force = (wf.p - pinf) * A_out;
-        out.push_back(wf);
-      });
-    }
+    WallFace wf;
+    wf.block = b;
+    wf.face = fc;
+    wf.dir = n;
+    const Vec3& S = sys.geometry()[b].metrics.area(n, fc);
+    const Vec3 A_out = st.at_max ? S : Vec3(-S);  // out of the flow, into the body
+    grid::Ijk e1{0, 0, 0}, e2{0, 0, 0};
+    e1[(n + 1) % 3] = 1;
+    e2[(n + 2) % 3] = 1;
+    wf.centre = 0.25 * (blk.x(fc) + blk.x(grid::operator+(fc, e1)) + blk.x(grid::operator+(fc, e2)) +
+                        blk.x(grid::operator+(grid::operator+(fc, e1), e2)));
+    wf.p = face_pressure(cons_at(field, st.c1), cons_at(field, st.c0), cons_at(field, st.g0), sys.options().order, mp);
+    wf.cp = 2.0 * (wf.p - pinf);
+    wf.force = (wf.p - pinf) * A_out;
+    out.push_back(wf);
+  });
+  return out;
+}
+
+std::vector<WallPressureGradient> wall_pressure_gradients(const EulerSystem& sys, const double* w) {
+  sys.load_state(w);
+  const MusclParams mp{sys.options().kappa, sys.options().limiter_eps};
+  // Ghost rule of each ghost cell, per block (layout index -> rule).
+  std::vector<std::vector<int>> rule_of(sys.grid().blocks.size());
+  for (std::size_t b = 0; b < rule_of.size(); ++b) {
+    rule_of[b].assign(grid::CellLayout(sys.grid().blocks[b].n_cells()).size, -1);
+    for (std::size_t r = 0; r < sys.ghost_rules()[b].size(); ++r)
+      rule_of[b][sys.ghost_rules()[b][r].dst] = static_cast<int>(r);
   }
+  using D = Dual<15>;
+  std::vector<WallPressureGradient> out;
+  for_each_wall_face(sys, [&](int b, int, const grid::Ijk&, const WallStencil& st) {
+    const grid::Ijk nc = sys.grid().blocks[b].n_cells();
+    const auto& field = sys.state_field()[b];
+    const GhostRule& rule = sys.ghost_rules()[b][rule_of[b][field.layout().index(st.g0)]];
+    const double* src = sys.state_field()[rule.src_block].data().data() + kNumVars * rule.src;
+    Cons<D> u1, u0, us;
+    const Cons<double> c1 = cons_at(field, st.c1), c0 = cons_at(field, st.c0);
+    for (int v = 0; v < kNumVars; ++v) {
+      u1[v] = D::variable(c1[v], v);
+      u0[v] = D::variable(c0[v], 5 + v);
+      us[v] = D::variable(src[v], 10 + v);
+    }
+    const D p = face_pressure(u1, u0, ghost_state(rule, us, sys.free_stream()), sys.options().order, mp);
+    WallPressureGradient g;
+    g.count = 3;
+    g.cell = {sys.numbering().global(b, nc, st.c1[0], st.c1[1], st.c1[2]),
+              sys.numbering().global(b, nc, st.c0[0], st.c0[1], st.c0[2]), rule.src_cell};
+    for (int s = 0; s < 3; ++s)
+      for (int v = 0; v < kNumVars; ++v) g.dp[s][v] = p.d[5 * s + v];
+    out.push_back(g);
+  });
   return out;
 }
 

@@ -125,7 +125,8 @@ std::vector<std::vector<int>> jacobian_pattern(const EulerSystem& sys, int order
   return cols;
 }
 
-void assemble_jacobian(const EulerSystem& sys, const double* w, int order, BlockMatrix& J) {
+template <class T>
+void assemble_jacobian(const EulerSystem& sys, const double* w, int order, linalg::BlockSparseMatrix<kNumVars, T>& J) {
   AEROHOPF_CHECK(order == 1 || order == 2, "Jacobian order must be 1 or 2, got {}", order);
   FlowOptions o = sys.options();
   o.order = order;
@@ -144,7 +145,7 @@ void assemble_jacobian(const EulerSystem& sys, const double* w, int order, Block
         const Source src = resolve(sys, gj, b, st[s]);
         const Mat5 D = src.rule < 0 ? dF : Mat5(dF * gj.dghost[b][src.rule]);
         for (int k = 0; k < 2; ++k)
-          if (rows[k] >= 0) J.block(rows[k], src.cell) += (signs[k] / sys.volume(rows[k])) * D;
+          if (rows[k] >= 0) J.block(rows[k], src.cell) += ((signs[k] / sys.volume(rows[k])) * D).template cast<T>();
       };
       const FaceKind kind = sys.face_kind(b, d, fidx);
       if (order == 1) {
@@ -158,9 +159,12 @@ void assemble_jacobian(const EulerSystem& sys, const double* w, int order, Block
   }
   for (std::size_t c = 0; c < sys.n_cells(); ++c) {
     const int r = static_cast<int>(c);
-    J.block(r, r) -= Mat5::Identity() * (sys.volume_rate(c) / sys.volume(c));
+    J.block(r, r).diagonal().array() -= static_cast<T>(sys.volume_rate(c) / sys.volume(c));
   }
 }
+
+template void assemble_jacobian<double>(const EulerSystem&, const double*, int, BlockMatrix&);
+template void assemble_jacobian<float>(const EulerSystem&, const double*, int, FloatBlockMatrix&);
 
 namespace {
 // Relative step of the central difference; see jacobian.hpp for the choice.

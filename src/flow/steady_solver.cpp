@@ -23,6 +23,8 @@ SteadyOptions read_steady_options(const Section& s) {
   const std::string op = s.get_choice("operator", "matrix_free", {"first_order", "matrix_free", "exact"});
   o.op = op == "first_order" ? NewtonOperator::FirstOrder : op == "exact" ? NewtonOperator::Exact : NewtonOperator::MatrixFree;
   o.krylov_restart = s.get_int("krylov_restart", o.krylov_restart, 2, 1000);
+  o.single_precision_preconditioner =
+      s.get_choice("preconditioner_precision", "single", {"single", "double"}) == "single";
   o.krylov_max_iters = s.get_int("krylov_max_iters", o.krylov_max_iters, 1, 100000);
   o.krylov_tol = s.get_double("krylov_tol", o.krylov_tol, 1e-14, 0.99);
   o.max_change = s.get_double("max_change", o.max_change, 1e-3, 10.0);
@@ -115,10 +117,10 @@ std::string where(const EulerSystem& sys, const ResidualNorm& n) {
                      names[n.worst_var], b + 1, sys.grid().blocks[b].name(), grid::to_string(ijk), x[0], x[1], x[2]);
 }
 
-}  // namespace
-
-SteadyResult solve_steady(EulerSystem& sys, std::vector<double>& w, const SteadyOptions& opts,
-                          const std::function<void(const SteadyStep&)>& progress) {
+/// The PTC Newton-Krylov loop with the block ILU preconditioner stored as T.
+template <class T>
+SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const SteadyOptions& opts,
+                             const std::function<void(const SteadyStep&)>& progress) {
   Stopwatch clock;
   const std::size_t n = sys.size();
   const int final_order = sys.options().order;
@@ -128,10 +130,17 @@ SteadyResult solve_steady(EulerSystem& sys, std::vector<double>& w, const Steady
   sys.set_options(fo);
 
   std::vector<double> r(n), dw(n), rhs(n), wt(n), scratch;
-  BlockMatrix J(jacobian_pattern(sys, 1));
+  const bool keep_a1 = opts.op == NewtonOperator::FirstOrder;  // A1 is then also the operator
+  // A1 in double when it is the operator; otherwise only the preconditioner's matrix in T.
+  BlockMatrix A1;
+  linalg::BlockSparseMatrix<kNumVars, T> P;
+  if (keep_a1)
+    A1 = BlockMatrix(jacobian_pattern(sys, 1));
+  else
+    P = linalg::BlockSparseMatrix<kNumVars, T>(jacobian_pattern(sys, 1));
   std::unique_ptr<BlockMatrix> J2;
   if (opts.op == NewtonOperator::Exact) J2 = std::make_unique<BlockMatrix>(jacobian_pattern(sys, 2));
-  linalg::BlockIlu0<kNumVars> ilu;
+  linalg::BlockIlu0<kNumVars, T> ilu;
   sundials::Context ctx;
   sundials::KrylovOptions ko;
   ko.restart = opts.krylov_restart;
@@ -183,33 +192,32 @@ SteadyResult solve_steady(EulerSystem& sys, std::vector<double>& w, const Steady
 
     Stopwatch t;
     // M = diag(1/dt) - A1 (A = dR/dw has negative eigenvalues for a stable state).
-    const auto shift_in_place = [&] {
-      for (int idx = 0; idx < J.nnz_blocks(); ++idx) J.block_at(idx) *= -1.0;
+    const auto shift_in_place = [&](auto& J) {
+      for (int idx = 0; idx < J.nnz_blocks(); ++idx) J.block_at(idx) *= -1;
       J.add_to_diagonal(shift);
     };
-    const bool keep_a1 = opts.op == NewtonOperator::FirstOrder;  // A1 is then also the operator
     if (keep_a1) {
       // A1 is reassembled every few steps (and after an order switch or a failed linear
       // solve); M is formed in place for the factorisation and undone afterwards.
       if (++since_jacobian >= opts.jacobian_interval || refresh_jacobian) {
-        assemble_jacobian(sys, w.data(), 1, J);
+        assemble_jacobian(sys, w.data(), 1, A1);
         since_jacobian = 0;
         refresh_jacobian = false;
       }
       res.jacobian_s += t.seconds();
       t.reset();
-      shift_in_place();
-      ilu.factor(J);
-      shift_in_place();  // -(S - A1) + S = A1 again
+      shift_in_place(A1);
+      ilu.factor(A1);
+      shift_in_place(A1);  // -(S - A1) + S = A1 again
     } else {
       // The preconditioner is factorised in the Jacobian's own storage: one block matrix in
       // memory, not two (the Jacobian is assembled afresh every step).
       ilu.release();
-      assemble_jacobian(sys, w.data(), 1, J);
+      assemble_jacobian(sys, w.data(), 1, P);
       res.jacobian_s += t.seconds();
       t.reset();
-      shift_in_place();
-      ilu.factor(std::move(J));
+      shift_in_place(P);
+      ilu.factor(std::move(P));
       refresh_jacobian = false;
     }
     res.ilu_s += t.seconds();
@@ -222,7 +230,7 @@ SteadyResult solve_steady(EulerSystem& sys, std::vector<double>& w, const Steady
 
     const auto apply = [&](const double* x, double* y) {
       if (opts.op == NewtonOperator::FirstOrder) {
-        J.multiply(x, y);
+        A1.multiply(x, y);
       } else if (exact_assembled) {
         J2->multiply(x, y);
       } else {
@@ -295,6 +303,14 @@ SteadyResult solve_steady(EulerSystem& sys, std::vector<double>& w, const Steady
     res.message = fmt::format("not converged in {} steps: residual dropped {:.2f} of {:.1f} orders; {}", opts.max_steps,
                               res.drop_orders, opts.drop_orders, where(sys, rn));
   return res;
+}
+
+}  // namespace
+
+SteadyResult solve_steady(EulerSystem& sys, std::vector<double>& w, const SteadyOptions& opts,
+                          const std::function<void(const SteadyStep&)>& progress) {
+  return opts.single_precision_preconditioner ? solve_steady_in<float>(sys, w, opts, progress)
+                                              : solve_steady_in<double>(sys, w, opts, progress);
 }
 
 }  // namespace aerohopf::flow

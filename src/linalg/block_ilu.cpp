@@ -26,12 +26,12 @@ bool all_finite(const M& m) {
 
 }  // namespace
 
-template <int B>
-bool invert_block(Eigen::Matrix<double, B, B, Eigen::RowMajor>& a) {
+template <int B, class T>
+bool invert_block(Eigen::Matrix<T, B, B, Eigen::RowMajor>& a) {
   if (!all_finite(a)) return false;
-  const double scale = a.cwiseAbs().maxCoeff();
-  if (!(scale > 0.0)) return false;
-  const double tiny = B * std::numeric_limits<double>::epsilon() * scale;
+  const T scale = a.cwiseAbs().maxCoeff();
+  if (!(scale > T(0))) return false;
+  const T tiny = B * std::numeric_limits<T>::epsilon() * scale;
   std::array<int, B> swap_with{};
   for (int k = 0; k < B; ++k) {
     int p = k;
@@ -41,13 +41,13 @@ bool invert_block(Eigen::Matrix<double, B, B, Eigen::RowMajor>& a) {
     if (!(std::abs(a(p, k)) > tiny)) return false;
     swap_with[k] = p;
     if (p != k) a.row(k).swap(a.row(p));
-    const double inv = 1.0 / a(k, k);
-    a(k, k) = 1.0;
+    const T inv = T(1) / a(k, k);
+    a(k, k) = T(1);
     a.row(k) *= inv;
     for (int i = 0; i < B; ++i) {
       if (i == k) continue;
-      const double f = a(i, k);
-      a(i, k) = 0.0;
+      const T f = a(i, k);
+      a(i, k) = T(0);
       a.row(i) -= f * a.row(k);
     }
   }
@@ -59,26 +59,26 @@ bool invert_block(Eigen::Matrix<double, B, B, Eigen::RowMajor>& a) {
   return true;
 }
 
-template <int B>
-void BlockIlu0<B>::factor(const Matrix& a) {
+template <int B, class T>
+void BlockIlu0<B, T>::factor(const Matrix& a) {
   lu_.resize(a.nnz_blocks());
   for (int idx = 0; idx < a.nnz_blocks(); ++idx) lu_[idx] = a.block_at(idx);
-  factor_in_storage(a);
+  factor_in_storage(a.row_ptr(), a.col_idx(), diagonal_indices(a));
 }
 
-template <int B>
-void BlockIlu0<B>::factor(Matrix&& a) {
+template <int B, class T>
+void BlockIlu0<B, T>::factor(Matrix&& a) {
   lu_ = a.take_storage();
-  factor_in_storage(a);
+  factor_in_storage(a.row_ptr(), a.col_idx(), diagonal_indices(a));
 }
 
-template <int B>
-void BlockIlu0<B>::factor_in_storage(const Matrix& a) {
-  row_ptr_ = a.row_ptr();
-  col_idx_ = a.col_idx();
-  const int n = a.block_rows();
-  diag_.resize(n);
-  for (int r = 0; r < n; ++r) diag_[r] = a.diagonal_index(r);
+template <int B, class T>
+void BlockIlu0<B, T>::factor_in_storage(const std::vector<int>& row_ptr, const std::vector<int>& col_idx,
+                                        std::vector<int> diag) {
+  row_ptr_ = row_ptr;
+  col_idx_ = col_idx;
+  diag_ = std::move(diag);
+  const int n = static_cast<int>(diag_.size());
   position_.assign(n, -1);
 
   for (int i = 0; i < n; ++i) {
@@ -106,20 +106,20 @@ void BlockIlu0<B>::factor_in_storage(const Matrix& a) {
     if (!invert_block<B>(pivot)) {
       diag_.clear();
       fail("BlockIlu0: pivot block of block row {} is singular (max |entry| {:.3e})", i,
-           saved.cwiseAbs().maxCoeff());
+           static_cast<double>(saved.cwiseAbs().maxCoeff()));
     }
   }
 }
 
-template <int B>
-void BlockIlu0<B>::solve(const double* r, double* z) const {
+template <int B, class T>
+void BlockIlu0<B, T>::solve(const double* r, double* z) const {
   AEROHOPF_ASSERT(factored());
   const int n = block_rows();
   // Forward: y_i = r_i - sum_{k<i} L_ik y_k. Reading r_i before writing z_i makes r == z safe.
   for (int i = 0; i < n; ++i) {
     Vector t = Eigen::Map<const Vector>(r + B * i);
     for (int idx = row_ptr_[i]; idx < diag_[i]; ++idx) {
-      t.noalias() -= lu_[idx] * Eigen::Map<const Vector>(z + B * col_idx_[idx]);
+      t.noalias() -= lu_[idx].template cast<double>() * Eigen::Map<const Vector>(z + B * col_idx_[idx]);
     }
     Eigen::Map<Vector>(z + B * i) = t;
   }
@@ -127,9 +127,9 @@ void BlockIlu0<B>::solve(const double* r, double* z) const {
   for (int i = n - 1; i >= 0; --i) {
     Vector t = Eigen::Map<const Vector>(z + B * i);
     for (int idx = diag_[i] + 1; idx < row_ptr_[i + 1]; ++idx) {
-      t.noalias() -= lu_[idx] * Eigen::Map<const Vector>(z + B * col_idx_[idx]);
+      t.noalias() -= lu_[idx].template cast<double>() * Eigen::Map<const Vector>(z + B * col_idx_[idx]);
     }
-    Eigen::Map<Vector>(z + B * i).noalias() = lu_[diag_[i]] * t;
+    Eigen::Map<Vector>(z + B * i).noalias() = lu_[diag_[i]].template cast<double>() * t;
   }
 }
 
@@ -137,9 +137,14 @@ template class BlockIlu0<2>;
 template class BlockIlu0<3>;
 template class BlockIlu0<4>;
 template class BlockIlu0<5>;
-template bool invert_block<2>(Eigen::Matrix<double, 2, 2, Eigen::RowMajor>&);
-template bool invert_block<3>(Eigen::Matrix<double, 3, 3, Eigen::RowMajor>&);
-template bool invert_block<4>(Eigen::Matrix<double, 4, 4, Eigen::RowMajor>&);
-template bool invert_block<5>(Eigen::Matrix<double, 5, 5, Eigen::RowMajor>&);
+template class BlockIlu0<2, float>;
+template class BlockIlu0<5, float>;
+template class BlockIlu0<10>;
+template class BlockIlu0<10, float>;
+template bool invert_block<2, double>(Eigen::Matrix<double, 2, 2, Eigen::RowMajor>&);
+template bool invert_block<3, double>(Eigen::Matrix<double, 3, 3, Eigen::RowMajor>&);
+template bool invert_block<4, double>(Eigen::Matrix<double, 4, 4, Eigen::RowMajor>&);
+template bool invert_block<5, double>(Eigen::Matrix<double, 5, 5, Eigen::RowMajor>&);
+template bool invert_block<5, float>(Eigen::Matrix<float, 5, 5, Eigen::RowMajor>&);
 
 }  // namespace aerohopf::linalg

@@ -6,8 +6,8 @@
 
 namespace aerohopf::linalg {
 
-template <int B>
-BlockSparseMatrix<B>::BlockSparseMatrix(const std::vector<std::vector<int>>& columns) {
+template <int B, class T>
+BlockSparseMatrix<B, T>::BlockSparseMatrix(const std::vector<std::vector<int>>& columns) {
   const int n = static_cast<int>(columns.size());
   row_ptr_.assign(1, 0);
   row_ptr_.reserve(columns.size() + 1);
@@ -29,50 +29,50 @@ BlockSparseMatrix<B>::BlockSparseMatrix(const std::vector<std::vector<int>>& col
   blocks_.assign(col_idx_.size(), Block::Zero());
 }
 
-template <int B>
-typename BlockSparseMatrix<B>::Block& BlockSparseMatrix<B>::block(int r, int c) {
+template <int B, class T>
+typename BlockSparseMatrix<B, T>::Block& BlockSparseMatrix<B, T>::block(int r, int c) {
   const int idx = (r >= 0 && r < block_rows()) ? find(r, c) : -1;
   if (idx < 0) fail("BlockSparseMatrix: block ({}, {}) is not in the pattern", r, c);
   return block_at(idx);
 }
 
-template <int B>
-const typename BlockSparseMatrix<B>::Block& BlockSparseMatrix<B>::block(int r, int c) const {
+template <int B, class T>
+const typename BlockSparseMatrix<B, T>::Block& BlockSparseMatrix<B, T>::block(int r, int c) const {
   return const_cast<BlockSparseMatrix&>(*this).block(r, c);
 }
 
-template <int B>
-void BlockSparseMatrix<B>::set_zero() {
+template <int B, class T>
+void BlockSparseMatrix<B, T>::set_zero() {
   // Storage handed over with take_storage() is allocated again here.
   if (blocks_.size() != col_idx_.size()) blocks_.assign(col_idx_.size(), Block::Zero());
   for (Block& b : blocks_) b.setZero();
 }
 
-template <int B>
-void BlockSparseMatrix<B>::multiply(const double* x, double* y) const {
+template <int B, class T>
+void BlockSparseMatrix<B, T>::multiply(const double* x, double* y) const {
   const int n = block_rows();
   for (int r = 0; r < n; ++r) {
     Vector acc = Vector::Zero();
     for (int idx = row_ptr_[r]; idx < row_ptr_[r + 1];
          ++idx) {
-      acc.noalias() += block_at(idx) * Eigen::Map<const Vector>(x + B * col_idx_[idx]);
+      acc.noalias() += block_at(idx).template cast<double>() * Eigen::Map<const Vector>(x + B * col_idx_[idx]);
     }
     Eigen::Map<Vector>(y + B * r) = acc;
   }
 }
 
-template <int B>
-void BlockSparseMatrix<B>::add_to_diagonal(const std::vector<double>& d) {
+template <int B, class T>
+void BlockSparseMatrix<B, T>::add_to_diagonal(const std::vector<double>& d) {
   if (d.size() != diag_.size()) {
     fail("BlockSparseMatrix::add_to_diagonal: {} values for {} block rows", d.size(), diag_.size());
   }
   for (std::size_t r = 0; r < diag_.size(); ++r) {
-    blocks_[diag_[r]].diagonal().array() += d[r];
+    blocks_[diag_[r]].diagonal().array() += static_cast<T>(d[r]);
   }
 }
 
-template <int B>
-Eigen::SparseMatrix<double> BlockSparseMatrix<B>::to_sparse() const {
+template <int B, class T>
+Eigen::SparseMatrix<double> BlockSparseMatrix<B, T>::to_sparse() const {
   // Filled column by column directly: every block column contributes B full scalar columns.
   const int n = block_rows();
   std::vector<int> col_count(n, 0);
@@ -87,7 +87,7 @@ Eigen::SparseMatrix<double> BlockSparseMatrix<B>::to_sparse() const {
       const int c = col_idx_[idx];
       const Block& b = block_at(idx);
       for (int i = 0; i < B; ++i) {
-        for (int j = 0; j < B; ++j) s.insert(B * r + i, B * c + j) = b(i, j);
+        for (int j = 0; j < B; ++j) s.insert(B * r + i, B * c + j) = static_cast<double>(b(i, j));
       }
     }
   }
@@ -99,5 +99,9 @@ template class BlockSparseMatrix<2>;
 template class BlockSparseMatrix<3>;
 template class BlockSparseMatrix<4>;
 template class BlockSparseMatrix<5>;
+template class BlockSparseMatrix<2, float>;
+template class BlockSparseMatrix<5, float>;
+template class BlockSparseMatrix<10>;
+template class BlockSparseMatrix<10, float>;
 
 }  // namespace aerohopf::linalg

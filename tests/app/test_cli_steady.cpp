@@ -48,6 +48,8 @@ TEST(CliSteady, BadFlowInputIsAOneLineError) {
   EXPECT_NE(out.find("osher, roe"), std::string::npos) << out;
   EXPECT_EQ(run_cli(c + "--set steady.bogus=1", &out), 2);
   EXPECT_NE(out.find("steady.bogus"), std::string::npos) << out;
+  EXPECT_EQ(run_cli(c + "--set steady.preconditioner_precision=half", &out), 2);
+  EXPECT_NE(out.find("single, double"), std::string::npos) << out;
 }
 
 TEST(CliSteady, UnconvergedSolveSaysWhereAndWritesNoNaN) {

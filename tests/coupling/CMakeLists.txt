@@ -1,1 +1,3 @@
 aerohopf_test(test_coupling_cvt unit test_cvt.cpp)
+aerohopf_test(test_coupling_mesh_motion verification test_mesh_motion.cpp)
+aerohopf_test(test_coupling_aeroelastic_system verification test_aeroelastic_system.cpp)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "aerohopf/flow/jacobian.hpp"
@@ -159,4 +160,64 @@ TEST(Jacobian, IluGmresSolveOfThePseudoTimeSystemMatchesKlu) {
   ASSERT_TRUE(res.converged) << res.message;
   EXPECT_LT(rel_diff(x, xd), 1e-8);
   EXPECT_LT(res.iterations, 100);
+}
+
+TEST(Jacobian, SinglePrecisionPreconditionerMatchesDouble) {
+  // The steady solver's default: A1 assembled straight into float blocks and factorised in
+  // float. The blocks must equal the double ones to float rounding, and GMRES preconditioned by
+  // the float ILU must reach the KLU solution in about as many iterations as with the double ILU.
+  FlowOptions o;
+  o.order = 1;
+  const EulerSystem sys(grid::make_agard_wing(grid::agard_preset("tiny")), o);
+  const std::vector<double> w = rough_state(sys, 22);
+  BlockMatrix M(jacobian_pattern(sys, 1));
+  FloatBlockMatrix Mf = FloatBlockMatrix::same_pattern(M);
+  assemble_jacobian(sys, w.data(), 1, M);
+  assemble_jacobian(sys, w.data(), 1, Mf);
+  double worst = 0.0, scale = 0.0;
+  for (int idx = 0; idx < M.nnz_blocks(); ++idx) {
+    worst = std::max(worst, (M.block_at(idx) - Mf.block_at(idx).cast<double>()).cwiseAbs().maxCoeff());
+    scale = std::max(scale, M.block_at(idx).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-6 * scale);
+  EXPECT_GT(worst, 0.0);  // really stored in single precision
+
+  std::vector<double> shift(sys.n_cells());
+  for (std::size_t c = 0; c < sys.n_cells(); ++c) shift[c] = 10.0 / std::cbrt(sys.volume(c));
+  for (int idx = 0; idx < M.nnz_blocks(); ++idx) {
+    M.block_at(idx) *= -1.0;
+    Mf.block_at(idx) *= -1.0f;
+  }
+  M.add_to_diagonal(shift);
+  Mf.add_to_diagonal(shift);
+  const std::vector<double> b = random_vector(sys.size(), 9);
+  std::vector<double> xd(sys.size());
+  linalg::SparseLu lu;
+  lu.factor(M.to_sparse());
+  lu.solve(b.data(), xd.data());
+  linalg::BlockIlu0<kNumVars> ilu(M);
+  linalg::BlockIlu0<kNumVars, float> iluf;
+  iluf.factor(std::move(Mf));
+  aerohopf::sundials::Context ctx;
+  aerohopf::sundials::KrylovOptions ko;
+  ko.rel_tol = 1e-11;
+  ko.max_iters = 400;
+  aerohopf::sundials::KrylovSolver gmres(ctx, static_cast<aerohopf::sundials::index>(sys.size()), ko);
+  const auto apply = [&](const double* in, double* out) { M.multiply(in, out); };
+  std::vector<double> x(sys.size(), 0.0), xf(sys.size(), 0.0);
+  const auto rd = gmres.solve(apply, [&](const double* in, double* out) { ilu.solve(in, out); }, b.data(), x.data());
+  const auto rf = gmres.solve(apply, [&](const double* in, double* out) { iluf.solve(in, out); }, b.data(), xf.data());
+  ASSERT_TRUE(rd.converged) << rd.message;
+  ASSERT_TRUE(rf.converged) << rf.message;
+  EXPECT_LT(rel_diff(xf, xd), 1e-8);
+  EXPECT_LE(rf.iterations, rd.iterations + 2 + rd.iterations / 10);
+  std::printf("[ iters  ] GMRES to 1e-11: %d with double, %d with float block ILU(0)\n", rd.iterations, rf.iterations);
+
+  // A float ILU factorised from the double matrix gives the same preconditioner.
+  linalg::BlockIlu0<kNumVars, float> from_double;
+  from_double.factor(M);
+  std::vector<double> z1(sys.size()), z2(sys.size());
+  iluf.solve(b.data(), z1.data());
+  from_double.solve(b.data(), z2.data());
+  EXPECT_LT(rel_diff(z1, z2), 1e-4);
 }

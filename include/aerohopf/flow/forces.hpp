@@ -2,6 +2,7 @@
 // Surface output: wall pressure (from the MUSCL-extrapolated interior state at each wall face),
 // Cp, the non-dimensional pressure force on every wall face (what the structure coupling
 // integrates), and the force and moment coefficients.
+#include <array>
 #include <vector>
 
 #include "aerohopf/flow/euler_system.hpp"
@@ -27,6 +28,16 @@ struct ForceCoefficients {
 
 /// Wall faces of the current state w.
 std::vector<WallFace> wall_faces(const EulerSystem& sys, const double* w);
+
+/// d p / d w of every wall face's pressure (in wall_faces() order). The pressure depends on the
+/// two interior cells nearest the wall and on the source cell of the ghost beyond it (second
+/// order; first order: the nearest cell only); duplicates are listed separately, to be summed.
+struct WallPressureGradient {
+  int count = 0;
+  std::array<std::size_t, 3> cell{};         ///< global cell numbers
+  std::array<std::array<double, 5>, 3> dp{};  ///< dp / dU of each cell's conserved state
+};
+std::vector<WallPressureGradient> wall_pressure_gradients(const EulerSystem& sys, const double* w);
 
 /// Integrated coefficients. The reference area is options().reference_area, or if 0 the wall
 /// area projected on the x-y plane halved (the planform area of a wing or slab).

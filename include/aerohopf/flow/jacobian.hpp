@@ -12,13 +12,17 @@
 namespace aerohopf::flow {
 
 using BlockMatrix = linalg::BlockSparseMatrix<kNumVars>;
+/// Single-precision blocks: the storage of Jacobians that only feed a preconditioner.
+using FloatBlockMatrix = linalg::BlockSparseMatrix<kNumVars, float>;
 
 /// Block pattern (columns of every block row) of dR/dw for a stencil of `order` (1 or 2).
 std::vector<std::vector<int>> jacobian_pattern(const EulerSystem& sys, int order);
 
 /// A = dR/dw at w of the residual discretised to `order` (regardless of sys.options().order).
-/// J must have a pattern from jacobian_pattern(sys, order') with order' >= order.
-void assemble_jacobian(const EulerSystem& sys, const double* w, int order, BlockMatrix& J);
+/// J must have a pattern from jacobian_pattern(sys, order') with order' >= order. With float
+/// blocks every contribution is rounded as it is added (for preconditioners).
+template <class T>
+void assemble_jacobian(const EulerSystem& sys, const double* w, int order, linalg::BlockSparseMatrix<kNumVars, T>& J);
 
 /// Matrix-free product A x ~ (R(w + h x) - R(w - h x)) / (2h) (METHOD.md Eq. 22) with
 /// h = 1e-7 (1 + rms(w)) / rms(x). The central difference errs by O(h^2 R''') truncation plus

@@ -24,7 +24,8 @@ struct SteadyOptions {
   int startup_order = 1;         ///< order of the residual during start-up (1 or 2)
   double startup_drop = 1.0;     ///< orders of drop before switching to the full order
   NewtonOperator op = NewtonOperator::MatrixFree;
-  int krylov_restart = 40;
+  int krylov_restart = 30;       ///< GMRES(m): m + 1 Krylov vectors dominate the memory
+  bool single_precision_preconditioner = true;  ///< float block ILU: half the memory of double
   int krylov_max_iters = 120;
   double krylov_tol = 1e-2;      ///< relative GMRES tolerance per step
   double max_change = 0.5;       ///< largest relative density/pressure change per step

@@ -2,16 +2,19 @@
 // Block ILU(0): incomplete LU on the block pattern of a BlockSparseMatrix, the preconditioner of
 // the Newton-Krylov flow and Hopf solves. L is unit lower (stored as L_ik), U keeps A's upper
 // pattern, and the diagonal blocks of U are stored inverted so solve() only multiplies.
+// T = float halves the factor's memory; the elimination then runs in single precision, which is
+// ample for a preconditioner, while solve() reads and writes double vectors.
+#include <type_traits>
 #include <vector>
 
 #include "aerohopf/linalg/block_sparse.hpp"
 
 namespace aerohopf::linalg {
 
-template <int B>
+template <int B, class T = double>
 class BlockIlu0 {
  public:
-  using Matrix = BlockSparseMatrix<B>;
+  using Matrix = BlockSparseMatrix<B, T>;
   using Block = typename Matrix::Block;
   using Vector = typename Matrix::Vector;
 
@@ -22,6 +25,13 @@ class BlockIlu0 {
   /// the same size. Throws aerohopf::Error naming the block row if a pivot block is singular
   /// (relative to its own scale) or not finite.
   void factor(const Matrix& a);
+  /// The same from a matrix of the other precision (its values are rounded or widened to T).
+  template <class U, class = std::enable_if_t<!std::is_same_v<U, T>>>
+  void factor(const BlockSparseMatrix<B, U>& a) {
+    lu_.resize(a.nnz_blocks());
+    for (int idx = 0; idx < a.nnz_blocks(); ++idx) lu_[idx] = a.block_at(idx).template cast<T>();
+    factor_in_storage(a.row_ptr(), a.col_idx(), diagonal_indices(a));
+  }
   /// The same, factorising in a's own storage, which a gives up (half the memory of a copy).
   void factor(Matrix&& a);
   /// Frees the factors.
@@ -39,7 +49,14 @@ class BlockIlu0 {
   int block_rows() const { return static_cast<int>(diag_.size()); }
 
  private:
-  void factor_in_storage(const Matrix& a);  // lu_ holds a's values on entry
+  template <class M>
+  static std::vector<int> diagonal_indices(const M& a) {
+    std::vector<int> d(a.block_rows());
+    for (int r = 0; r < a.block_rows(); ++r) d[r] = a.diagonal_index(r);
+    return d;
+  }
+  // lu_ holds the matrix values on entry
+  void factor_in_storage(const std::vector<int>& row_ptr, const std::vector<int>& col_idx, std::vector<int> diag);
   std::vector<int> row_ptr_;
   std::vector<int> col_idx_;
   std::vector<int> diag_;
@@ -50,12 +67,16 @@ class BlockIlu0 {
 /// In-place inverse of a small dense block by Gauss-Jordan elimination with partial pivoting.
 /// Returns false (block partly overwritten) if a pivot falls below B * eps * max|a_ij|, so a
 /// singular block is reported rather than divided by.
-template <int B>
-bool invert_block(Eigen::Matrix<double, B, B, Eigen::RowMajor>& a);
+template <int B, class T>
+bool invert_block(Eigen::Matrix<T, B, B, Eigen::RowMajor>& a);
 
 extern template class BlockIlu0<2>;
 extern template class BlockIlu0<3>;
 extern template class BlockIlu0<4>;
 extern template class BlockIlu0<5>;
+extern template class BlockIlu0<2, float>;
+extern template class BlockIlu0<5, float>;
+extern template class BlockIlu0<10>;
+extern template class BlockIlu0<10, float>;
 
 }  // namespace aerohopf::linalg

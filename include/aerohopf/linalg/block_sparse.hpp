@@ -2,26 +2,43 @@
 // Block compressed-sparse-row matrix with fixed-size B x B blocks (B = 5 for 3D Euler), the
 // storage of flow Jacobians and of their ILU factors. Blocks are contiguous and row-major so the
 // inner loops run on small fixed-size Eigen types; the pattern is fixed at construction.
+// Block entries are stored as T: double for operators, float for preconditioners (half the
+// memory; products still take and return double vectors and accumulate in double).
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <type_traits>
 #include <vector>
 
 #include "aerohopf/core/error.hpp"
 
 namespace aerohopf::linalg {
 
-template <int B>
+template <int B, class T = double>
 class BlockSparseMatrix {
   static_assert(B >= 2, "use a scalar sparse matrix for B = 1");
+  static_assert(std::is_same_v<T, double> || std::is_same_v<T, float>, "blocks are double or float");
 
  public:
-  using Block = Eigen::Matrix<double, B, B, Eigen::RowMajor>;
+  using Scalar = T;
+  using Block = Eigen::Matrix<T, B, B, Eigen::RowMajor>;
   using Vector = Eigen::Matrix<double, B, 1>;
   using BlockStorage = std::vector<Block, Eigen::aligned_allocator<Block>>;
   static constexpr int block_size = B;
 
   BlockSparseMatrix() = default;
+  /// Same pattern as `other`, blocks zero (e.g. a float preconditioner matrix shaped like a
+  /// double operator).
+  template <class U>
+  static BlockSparseMatrix same_pattern(const BlockSparseMatrix<B, U>& other) {
+    BlockSparseMatrix m;
+    m.row_ptr_ = other.row_ptr();
+    m.col_idx_ = other.col_idx();
+    m.diag_.resize(other.block_rows());
+    for (int r = 0; r < other.block_rows(); ++r) m.diag_[r] = other.diagonal_index(r);
+    m.blocks_.assign(m.col_idx_.size(), Block::Zero());
+    return m;
+  }
   /// Square block matrix whose block row r holds the blocks at columns[r] (any order, duplicates
   /// allowed). All blocks start at zero. Throws aerohopf::Error if a column is out of range or a
   /// row has no diagonal block (ILU and diagonal shifts need every diagonal block).
@@ -69,8 +86,8 @@ class BlockSparseMatrix {
   BlockStorage blocks_;
 };
 
-template <int B>
-int BlockSparseMatrix<B>::find(int r, int c) const {
+template <int B, class T>
+int BlockSparseMatrix<B, T>::find(int r, int c) const {
   AEROHOPF_ASSERT(r >= 0 && r < block_rows());
   const auto first = col_idx_.begin() + row_ptr_[r];
   const auto last = col_idx_.begin() + row_ptr_[r + 1];
@@ -83,5 +100,9 @@ extern template class BlockSparseMatrix<2>;
 extern template class BlockSparseMatrix<3>;
 extern template class BlockSparseMatrix<4>;
 extern template class BlockSparseMatrix<5>;
+extern template class BlockSparseMatrix<2, float>;
+extern template class BlockSparseMatrix<5, float>;
+extern template class BlockSparseMatrix<10>;
+extern template class BlockSparseMatrix<10, float>;
 
 }  // namespace aerohopf::linalg

@@ -1,0 +1,73 @@
+#pragma once
+// The coupled CFD-structure system dw/dt = R(w, mu) of METHOD.md section 1, w = [w_f, q, qdot]:
+// the Euler residual on the grid moved by the modal coordinates (MeshMotion), the generalized
+// forces by virtual work (GeneralizedForces) and the structural model. Also every Jacobian
+// block the Hopf solver needs (Eq. 21-23): A_ff, A_fs, A_sf, A_ss and dR/dmu.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <vector>
+
+#include "aerohopf/coupling/generalized_forces.hpp"
+#include "aerohopf/coupling/mesh_motion.hpp"
+#include "aerohopf/flow/euler_system.hpp"
+#include "aerohopf/flow/jacobian.hpp"
+#include "aerohopf/structure/structural_model.hpp"
+
+namespace aerohopf::coupling {
+
+class AeroelasticSystem {
+ public:
+  AeroelasticSystem(flow::EulerSystem flow, MeshMotion motion, GeneralizedForces forces,
+                    structure::StructuralModel model);
+
+  /// 5 n_cells + 2 n_modes: [w_f, q, qdot].
+  std::size_t size() const { return n_flow() + 2 * static_cast<std::size_t>(n_modes()); }
+  std::size_t n_flow() const { return flow_.size(); }
+  int n_modes() const { return model_.size(); }
+  const flow::EulerSystem& flow() const { return flow_; }
+  const MeshMotion& motion() const { return motion_; }
+  const structure::StructuralModel& model() const { return model_; }
+
+  /// A state at rest: the free stream (or `w_f` if given) with q = qdot = 0.
+  std::vector<double> rest_state(const std::vector<double>* w_f = nullptr) const;
+
+  /// f = R(w, mu) = [R_f(w_f; x(q), xdot(qdot)) ; qdot ; M^{-1} (mu Q(w) - C qdot - K q)].
+  void rhs(const double* w, double mu, double* f) const;
+  /// The generalized forces Q(w) (moves the grid to w's q, qdot).
+  Eigen::VectorXd generalized_forces(const double* w) const;
+  /// Moves the flow grid to q = s[0..n), qdot = s[n..2n) unless it is there already.
+  void set_structure_state(const double* s) const;
+
+  /// y = A x, A = dR/dw, by the central difference (R(w + h x) - R(w - h x)) / 2h with
+  /// h = 1e-7 (1 + rms w) / rms x over the whole coupled state (METHOD.md Eq. 22).
+  void jacobian_times(const double* w, double mu, const double* x, double* y) const;
+  /// dR/dmu = [0 ; 0 ; M^{-1} Q(w)].
+  std::vector<double> mu_derivative(const double* w) const;
+
+  /// A_ff = dR_f/dw_f of the given order (1: analytic first order, 2: exact second order) on
+  /// the grid at w's q, qdot; A must have a pattern from flow::jacobian_pattern(order' >= order).
+  void flow_jacobian(const double* w, int order, flow::BlockMatrix& A) const;
+  /// A_fs = dR_f/d(q, qdot), n_flow x 2n: 2 residuals per column (central), w_f held fixed.
+  Eigen::MatrixXd flow_structure_block(const double* w) const;
+  /// A_sf = dR_s/dw_f, 2n x n_flow: rows n..2n are mu M^{-1} dQ/dw_f (analytic wall-pressure
+  /// gradients through the virtual-work weights); rows 0..n are zero.
+  Eigen::SparseMatrix<double, Eigen::RowMajor> structure_flow_block(const double* w, double mu) const;
+  /// A_ss = dR_s/d(q, qdot), 2n x 2n: [[0, I], [M^{-1}(-K + mu dQ/dq), M^{-1}(-C + mu dQ/dqdot)]],
+  /// the force derivatives (normal rotation, wall speed) by central differences at fixed w_f.
+  Eigen::MatrixXd structure_block(const double* w, double mu) const;
+
+  /// Step of the central differences in q and qdot of mode m: 1e-6 grid units of largest
+  /// surface displacement.
+  double structure_step(int m) const;
+
+ private:
+  mutable flow::EulerSystem flow_;
+  MeshMotion motion_;
+  GeneralizedForces forces_;
+  structure::StructuralModel model_;
+  mutable std::vector<double> grid_state_;  ///< (q, qdot) the flow grid is at
+  mutable BlockPoints x_, v_;
+  mutable std::vector<double> scratch_;
+};
+
+}  // namespace aerohopf::coupling

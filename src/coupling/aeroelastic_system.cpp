@@ -1,0 +1,141 @@
+// The coupled aeroelastic right-hand side and its Jacobian blocks.
+#include "aerohopf/coupling/aeroelastic_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "aerohopf/core/error.hpp"
+
+namespace aerohopf::coupling {
+
+AeroelasticSystem::AeroelasticSystem(flow::EulerSystem flow, MeshMotion motion, GeneralizedForces forces,
+                                     structure::StructuralModel model)
+    : flow_(std::move(flow)), motion_(std::move(motion)), forces_(std::move(forces)), model_(std::move(model)) {
+  AEROHOPF_CHECK(motion_.n_modes() == model_.size() && forces_.n_modes() == model_.size(),
+                 "aeroelastic system: {} grid modes and {} force modes for a structure with {} degrees of freedom",
+                 motion_.n_modes(), forces_.n_modes(), model_.size());
+  grid_state_.assign(2 * static_cast<std::size_t>(n_modes()), 0.0);
+  set_structure_state(std::vector<double>(grid_state_.size(), 0.0).data());
+}
+
+std::vector<double> AeroelasticSystem::rest_state(const std::vector<double>* w_f) const {
+  std::vector<double> w(size(), 0.0);
+  if (w_f) {
+    AEROHOPF_CHECK(w_f->size() == n_flow(), "aeroelastic system: a flow state of {} values for {} flow unknowns",
+                   w_f->size(), n_flow());
+    std::copy(w_f->begin(), w_f->end(), w.begin());
+  } else {
+    flow_.set_free_stream(w.data());
+  }
+  return w;
+}
+
+double AeroelasticSystem::structure_step(int m) const {
+  return 1e-6 / std::max(motion_.max_surface_displacement(m), 1e-300);
+}
+
+void AeroelasticSystem::set_structure_state(const double* s) const {
+  const std::size_t n2 = grid_state_.size();
+  if (std::equal(s, s + n2, grid_state_.begin()) && !x_.empty()) return;
+  std::copy(s, s + n2, grid_state_.begin());
+  motion_.positions(s, x_);
+  motion_.velocities(s + n_modes(), v_);
+  flow_.set_grid_motion(&x_, &v_);
+}
+
+Eigen::VectorXd AeroelasticSystem::generalized_forces(const double* w) const {
+  set_structure_state(w + n_flow());
+  return forces_.evaluate(flow::wall_faces(flow_, w));
+}
+
+void AeroelasticSystem::rhs(const double* w, double mu, double* f) const {
+  set_structure_state(w + n_flow());
+  flow_.residual(w, f);
+  const Eigen::VectorXd Q = forces_.evaluate(flow::wall_faces(flow_, w));
+  model_.rhs(w + n_flow(), Q.data(), mu, f + n_flow());
+}
+
+void AeroelasticSystem::jacobian_times(const double* w, double mu, const double* x, double* y) const {
+  const std::size_t n = size();
+  scratch_.resize(2 * n);
+  double* wp = scratch_.data();
+  double* rm = wp + n;
+  double xn = 0.0, wn = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    xn += x[i] * x[i];
+    wn += w[i] * w[i];
+  }
+  if (xn == 0.0) {
+    std::fill(y, y + n, 0.0);
+    return;
+  }
+  const double len = static_cast<double>(n);
+  const double h = 1e-7 * (1.0 + std::sqrt(wn / len)) / std::sqrt(xn / len);
+  for (std::size_t i = 0; i < n; ++i) wp[i] = w[i] + h * x[i];
+  rhs(wp, mu, y);
+  for (std::size_t i = 0; i < n; ++i) wp[i] = w[i] - h * x[i];
+  rhs(wp, mu, rm);
+  for (std::size_t i = 0; i < n; ++i) y[i] = (y[i] - rm[i]) / (2.0 * h);
+}
+
+std::vector<double> AeroelasticSystem::mu_derivative(const double* w) const {
+  std::vector<double> d(size(), 0.0);
+  const Eigen::VectorXd Q = generalized_forces(w);
+  const Eigen::VectorXd ds = model_.mu_derivative(Q.data());
+  std::copy(ds.data(), ds.data() + ds.size(), d.begin() + static_cast<std::ptrdiff_t>(n_flow()));
+  return d;
+}
+
+void AeroelasticSystem::flow_jacobian(const double* w, int order, flow::BlockMatrix& A) const {
+  set_structure_state(w + n_flow());
+  flow::assemble_jacobian(flow_, w, order, A);
+}
+
+Eigen::MatrixXd AeroelasticSystem::flow_structure_block(const double* w) const {
+  const int n2 = 2 * n_modes();
+  const std::size_t nf = n_flow();
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(nf), n2);
+  std::vector<double> s(w + nf, w + nf + n2), rp(nf), rm(nf);
+  for (int c = 0; c < n2; ++c) {
+    const double h = structure_step(c % n_modes());
+    s[c] += h;
+    set_structure_state(s.data());
+    flow_.residual(w, rp.data());
+    s[c] -= 2.0 * h;
+    set_structure_state(s.data());
+    flow_.residual(w, rm.data());
+    s[c] += h;
+    for (std::size_t i = 0; i < nf; ++i) A(static_cast<Eigen::Index>(i), c) = (rp[i] - rm[i]) / (2.0 * h);
+  }
+  set_structure_state(s.data());
+  return A;
+}
+
+Eigen::SparseMatrix<double, Eigen::RowMajor> AeroelasticSystem::structure_flow_block(const double* w, double mu) const {
+  set_structure_state(w + n_flow());
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> dQ = forces_.flow_jacobian(flow_, w);
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> G = model_.force_jacobian(mu).sparseView();  // dR_s/dQ
+  return Eigen::SparseMatrix<double, Eigen::RowMajor>(G * dQ);
+}
+
+Eigen::MatrixXd AeroelasticSystem::structure_block(const double* w, double mu) const {
+  const int n = n_modes(), n2 = 2 * n;
+  const std::size_t nf = n_flow();
+  std::vector<double> s(w + nf, w + nf + n2);
+  Eigen::MatrixXd dQ(n, n2);
+  for (int c = 0; c < n2; ++c) {
+    const double h = structure_step(c % n);
+    s[c] += h;
+    set_structure_state(s.data());
+    const Eigen::VectorXd qp = forces_.evaluate(flow::wall_faces(flow_, w));
+    s[c] -= 2.0 * h;
+    set_structure_state(s.data());
+    const Eigen::VectorXd qm = forces_.evaluate(flow::wall_faces(flow_, w));
+    s[c] += h;
+    dQ.col(c) = (qp - qm) / (2.0 * h);
+  }
+  set_structure_state(s.data());
+  return model_.state_jacobian() + model_.force_jacobian(mu) * dQ;
+}
+
+}  // namespace aerohopf::coupling

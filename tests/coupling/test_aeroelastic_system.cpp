@@ -1,0 +1,205 @@
+// The coupled aeroelastic system on the tiny AGARD grid with a transonic (M 0.96) flow state
+// and a deflected, moving structure: every Jacobian block, dR/dmu and the assembled coupled
+// product against central differences of the full coupled residual; the generalized forces
+// against the CVT's own virtual-work transfer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <array>
+#include <random>
+
+#include "aerohopf/coupling/cvt.hpp"
+#include "aerohopf/flow/steady_solver.hpp"
+#include "aeroelastic_fixture.hpp"
+
+using namespace aerohopf;
+using aerohopf::testing::agard_coupled;
+
+namespace {
+
+double rel_diff(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).norm() / std::max(b.norm(), 1e-300);
+}
+
+struct Fixture {
+  aerohopf::testing::AgardCoupledCase c;
+  std::vector<double> w;
+  double mu = 0.0;
+};
+
+/// Tiny AGARD at M 0.96, the flow converged 4 orders on the rigid wing, then the structure
+/// deflected and moving in every mode (0.5 % chord, 0.02 chord per unit time).
+Fixture& fixture() {
+  static Fixture f = [] {
+    Fixture x;
+    x.c = agard_coupled("tiny", 0.96);
+    auto& sys = *x.c.system;
+    flow::EulerSystem flow = sys.flow();
+    std::vector<double> wf(flow.size());
+    flow.set_free_stream(wf.data());
+    flow::SteadyOptions so;
+    so.drop_orders = 4.0;
+    const auto res = flow::solve_steady(flow, wf, so, {});
+    EXPECT_TRUE(res.converged) << res.message;
+    x.w = sys.rest_state(&wf);
+    const int n = sys.n_modes();
+    for (int m = 0; m < n; ++m) {
+      x.w[sys.n_flow() + m] = 0.005 * (m % 2 ? -1.0 : 1.0) / sys.motion().max_surface_displacement(m);
+      x.w[sys.n_flow() + n + m] = 0.02 / sys.motion().max_surface_displacement(m);
+    }
+    x.mu = 0.05;
+    return x;
+  }();
+  return f;
+}
+
+/// Central difference of the full coupled residual along x.
+Eigen::VectorXd fd(const coupling::AeroelasticSystem& sys, const std::vector<double>& w, double mu,
+                   const Eigen::VectorXd& x, double h) {
+  std::vector<double> wp(w), wm(w);
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    wp[i] += h * x[static_cast<Eigen::Index>(i)];
+    wm[i] -= h * x[static_cast<Eigen::Index>(i)];
+  }
+  Eigen::VectorXd rp(static_cast<Eigen::Index>(w.size())), rm(rp.size());
+  sys.rhs(wp.data(), mu, rp.data());
+  sys.rhs(wm.data(), mu, rm.data());
+  return (rp - rm) / (2.0 * h);
+}
+
+/// A random direction in the flow unknowns (relative to the state) or in the structure ones.
+Eigen::VectorXd direction(const coupling::AeroelasticSystem& sys, const std::vector<double>& w, bool flow_part,
+                          unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(sys.size()));
+  const auto nf = static_cast<Eigen::Index>(sys.n_flow());
+  if (flow_part) {
+    for (Eigen::Index i = 0; i < nf; ++i) x[i] = u(rng) * std::abs(w[static_cast<std::size_t>(i)]);
+  } else {
+    for (int m = 0; m < 2 * sys.n_modes(); ++m) x[nf + m] = u(rng) / sys.motion().max_surface_displacement(m % sys.n_modes());
+  }
+  return x;
+}
+
+}  // namespace
+
+TEST(AeroelasticSystem, FlowRowsMatchFiniteDifferences) {
+  auto& f = fixture();
+  const auto& sys = *f.c.system;
+  const auto nf = static_cast<Eigen::Index>(sys.n_flow());
+  // A_ff (exact second order) along a flow direction.
+  const Eigen::VectorXd xf = direction(sys, f.w, true, 1);
+  flow::BlockMatrix A(flow::jacobian_pattern(sys.flow(), 2));
+  sys.flow_jacobian(f.w.data(), 2, A);
+  Eigen::VectorXd y(nf);
+  A.multiply(xf.data(), y.data());
+  const Eigen::VectorXd ref_f = fd(sys, f.w, f.mu, xf, 1e-6);
+  EXPECT_LT(rel_diff(y, ref_f.head(nf)), 1e-6);
+  // A_fs along a structure direction.
+  const Eigen::VectorXd xs = direction(sys, f.w, false, 2);
+  const Eigen::MatrixXd Afs = sys.flow_structure_block(f.w.data());
+  const Eigen::VectorXd ref_s = fd(sys, f.w, f.mu, xs, 1e-6);
+  const Eigen::VectorXd yfs = Afs * xs.tail(2 * sys.n_modes());
+  EXPECT_GT(yfs.norm(), 1e-3 * ref_f.head(nf).norm());  // the grid motion matters
+  // The residual is strongly nonlinear in the grid position (the limiter sees the moving cell
+  // centres): the reference difference errs by 3e-3 at h = 1e-3, falling as h^2.
+  EXPECT_LT(rel_diff(yfs, ref_s.head(nf)), 1e-7);
+}
+
+TEST(AeroelasticSystem, StructureRowsMatchFiniteDifferences) {
+  auto& f = fixture();
+  const auto& sys = *f.c.system;
+  const auto nf = static_cast<Eigen::Index>(sys.n_flow());
+  const int n2 = 2 * sys.n_modes();
+  // A_sf (analytic wall-pressure gradients) along a flow direction.
+  const Eigen::VectorXd xf = direction(sys, f.w, true, 3);
+  const auto Asf = sys.structure_flow_block(f.w.data(), f.mu);
+  const Eigen::VectorXd ysf = Asf * xf.head(nf);
+  const Eigen::VectorXd ref_f = fd(sys, f.w, f.mu, xf, 1e-6);
+  EXPECT_GT(ysf.norm(), 0.0);
+  EXPECT_LT(rel_diff(ysf, ref_f.tail(n2)), 1e-6);
+  // A_ss (structure plus the normal-rotation and wall-speed force terms).
+  const Eigen::VectorXd xs = direction(sys, f.w, false, 4);
+  const Eigen::MatrixXd Ass = sys.structure_block(f.w.data(), f.mu);
+  const Eigen::VectorXd ref_s = fd(sys, f.w, f.mu, xs, 1e-3);
+  EXPECT_LT(rel_diff(Ass * xs.tail(n2), ref_s.tail(n2)), 1e-7);
+  // The aerodynamic part of A_ss is really there: it differs from the structure alone.
+  EXPECT_GT((Ass - sys.model().state_jacobian()).norm(), 1e-6 * Ass.norm());
+}
+
+TEST(AeroelasticSystem, MuDerivativeAndCoupledProduct) {
+  auto& f = fixture();
+  const auto& sys = *f.c.system;
+  const auto nf = static_cast<Eigen::Index>(sys.n_flow());
+  const int n2 = 2 * sys.n_modes();
+  const auto N = static_cast<Eigen::Index>(sys.size());
+  // dR/dmu: R is linear in mu, so a central difference in mu is exact to round-off.
+  const std::vector<double> dmu = sys.mu_derivative(f.w.data());
+  Eigen::VectorXd rp(N), rm(N);
+  sys.rhs(f.w.data(), f.mu + 0.01, rp.data());
+  sys.rhs(f.w.data(), f.mu - 0.01, rm.data());
+  const Eigen::VectorXd ref = (rp - rm) / 0.02;
+  EXPECT_GT(ref.norm(), 0.0);
+  EXPECT_LT(rel_diff(Eigen::Map<const Eigen::VectorXd>(dmu.data(), N), ref), 1e-8);
+
+  // The assembled coupled product [A_ff A_fs; A_sf A_ss] x against the matrix-free product.
+  Eigen::VectorXd x = direction(sys, f.w, true, 5) + direction(sys, f.w, false, 6);
+  flow::BlockMatrix A(flow::jacobian_pattern(sys.flow(), 2));
+  sys.flow_jacobian(f.w.data(), 2, A);
+  Eigen::VectorXd y(N);
+  A.multiply(x.data(), y.data());
+  y.head(nf) += sys.flow_structure_block(f.w.data()) * x.tail(n2);
+  y.tail(n2) = sys.structure_flow_block(f.w.data(), f.mu) * x.head(nf) + sys.structure_block(f.w.data(), f.mu) * x.tail(n2);
+  Eigen::VectorXd mf(N);
+  sys.jacobian_times(f.w.data(), f.mu, x.data(), mf.data());
+  EXPECT_LT(rel_diff(y, mf), 1e-6);
+  EXPECT_LT(rel_diff(y.tail(n2), mf.tail(n2)), 1e-6);
+}
+
+TEST(AeroelasticSystem, GeneralizedForcesEqualCvtVirtualWork) {
+  // Q_m = phi_m . (S^T f_a) with each wall face force shared by its corners, by CvtTransfer's
+  // own forces_to_structure, against the face-weight sum the system uses.
+  auto& f = fixture();
+  const auto& sys = *f.c.system;
+  // On the deflected wing, which carries lift (the rigid wing's forces cancel by symmetry).
+  const Eigen::VectorXd Q = sys.generalized_forces(f.w.data());
+  const auto faces = flow::wall_faces(sys.flow(), f.w.data());
+  std::vector<coupling::Vec3> pts, fa;
+  for (const auto& wf : faces) {
+    const auto& b = sys.motion().reference().blocks[wf.block];  // S is taken at the reference
+    grid::Ijk e1{0, 0, 0}, e2{0, 0, 0};
+    e1[(wf.dir + 1) % 3] = 1;
+    e2[(wf.dir + 2) % 3] = 1;
+    for (const grid::Ijk& c : std::array<grid::Ijk, 4>{wf.face, grid::operator+(wf.face, e1), grid::operator+(wf.face, e2),
+                               grid::operator+(grid::operator+(wf.face, e1), e2)}) {
+      pts.push_back(b.x(c));
+      fa.push_back(0.25 * wf.force);
+    }
+  }
+  const auto nd = coupling::to_grid_units(f.c.modal.modes, f.c.params.root_chord_m);
+  const coupling::CvtTransfer cvt(nd.points, coupling::CvtTransfer::triangulate_grid(nd.grid_ni, nd.grid_nj), pts);
+  const std::vector<coupling::Vec3> fs = cvt.forces_to_structure(fa);
+  double scale = 0.0;
+  for (const auto& v : fa) scale += v.norm();
+  ASSERT_GT(Q.norm(), 0.0);
+  for (int m = 0; m < sys.n_modes(); ++m) {
+    // S^T f_a . phi (structural side) equals f_a . S phi (fluid side), to round-off ...
+    double q_struct = 0.0, q_fluid = 0.0, q_plane = 0.0;
+    for (std::size_t s = 0; s < fs.size(); ++s) q_struct += fs[s].dot(nd.shapes[m][s]);
+    const std::vector<coupling::Vec3> d = cvt.displacements(nd.shapes[m]);
+    for (std::size_t p = 0; p < d.size(); ++p) {
+      q_fluid += fa[p].dot(d[p]);
+      // ... and the mesh motion keeps root points on the symmetry plane y = 0 by dropping the
+      // small y displacement the CVT gives them (z times the root triangles' slope).
+      coupling::Vec3 dp = d[p];
+      if (pts[p].y() == 0.0) dp.y() = 0.0;
+      q_plane += fa[p].dot(dp);
+    }
+    const double tol = 1e-12 * scale * sys.motion().max_surface_displacement(m);
+    EXPECT_NEAR(q_struct, q_fluid, tol) << "mode " << m + 1;
+    EXPECT_NEAR(Q[m], q_plane, tol) << "mode " << m + 1;
+    EXPECT_GT(std::abs(Q[m]), 1e3 * tol);
+  }
+}
