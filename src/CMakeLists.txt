@@ -44,15 +44,25 @@ aerohopf_module(flow
 
 aerohopf_module(coupling
   SOURCES coupling/cvt.cpp coupling/mesh_motion.cpp coupling/surface_modes.cpp coupling/generalized_forces.cpp
-          coupling/aeroelastic_system.cpp
+          coupling/aeroelastic_system.cpp coupling/aeroelastic_builders.cpp
   PUBLIC_DEPS aerohopf::core aerohopf::flow aerohopf::structure)
+
+# Generic stability core (issue 5): DynamicalSystem, eigen start, Hopf system, steady state.
+aerohopf_module(stability
+  SOURCES stability/dynamical_system.cpp stability/shifted_lu.cpp stability/eigen_start.cpp stability/newton_krylov.cpp
+          stability/steady_state.cpp stability/hopf_operator.cpp stability/hopf_solver.cpp
+  PUBLIC_DEPS aerohopf::linalg aerohopf::sundials)
+
+aerohopf_module(timedomain
+  SOURCES timedomain/response_analysis.cpp timedomain/matrix_pencil.cpp
+  PUBLIC_DEPS aerohopf::core)
 
 # Umbrella target for users: aerohopf::aerohopf links every module.
 add_library(aerohopf_all INTERFACE)
 add_library(aerohopf::aerohopf ALIAS aerohopf_all)
 set_target_properties(aerohopf_all PROPERTIES EXPORT_NAME aerohopf)
 target_link_libraries(aerohopf_all INTERFACE aerohopf::coupling aerohopf::core aerohopf::grid aerohopf::linalg aerohopf::sundials
-                      aerohopf::structure aerohopf::flow)
+                      aerohopf::structure aerohopf::flow aerohopf::stability aerohopf::timedomain)
 install(TARGETS aerohopf_all EXPORT aerohopfTargets)
 
 add_executable(aerohopf app/main.cpp app/cmd_grid.cpp app/cmd_steady.cpp app/cmd_modes.cpp)

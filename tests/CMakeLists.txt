@@ -27,6 +27,8 @@ add_subdirectory(linalg)
 add_subdirectory(sundials)
 add_subdirectory(flow)
 add_subdirectory(coupling)
+add_subdirectory(stability)
+add_subdirectory(timedomain)
 add_subdirectory(app)
 
 # find_package(aerohopf) from an installed tree, as a user's program would use it.

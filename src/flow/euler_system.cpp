@@ -28,21 +28,28 @@ void EulerSystem::set_options(const FlowOptions& o) {
 }
 
 void EulerSystem::rebuild_geometry(const std::vector<std::vector<Vec3>>* velocities) {
-  geom_.clear();
+  // The first call builds everything; later calls (a moving grid) update in place.
+  const bool first = geom_.empty();
+  geom_.resize(grid_.blocks.size());
+  static const std::vector<Vec3> at_rest;
   for (std::size_t b = 0; b < grid_.blocks.size(); ++b)
-    geom_.push_back(compute_geometry(grid_.blocks[b], velocities ? (*velocities)[b] : std::vector<Vec3>{}));
-  rules_ = build_ghost_rules(grid_, geom_, numbering_);
-  face_kind_.assign(grid_.blocks.size(), {});
-  for (std::size_t b = 0; b < grid_.blocks.size(); ++b) {
-    for (int d = 0; d < 3; ++d) face_kind_[b][d].assign(geom_[b].metrics.face_layout[d].size(), FaceKind::Riemann);
-    for (const auto& p : grid_.blocks[b].patches()) {
-      if (p.type != grid::BcType::Wall && p.type != grid::BcType::Symmetry) continue;
-      const int d = p.range.normal_dir();
-      const FaceKind kind = p.range.begin[d] != 0 ? FaceKind::WallRight : FaceKind::WallLeft;
-      grid::for_each_face_cell(p.range, [&](const grid::Ijk& fc) {
-        face_kind_[b][d][geom_[b].metrics.face_layout[d].index(fc[0], fc[1], fc[2])] = kind;
-      });
+    compute_geometry(grid_.blocks[b], velocities ? (*velocities)[b] : at_rest, geom_[b]);
+  if (first) {
+    rules_ = build_ghost_rules(grid_, geom_, numbering_);
+    face_kind_.assign(grid_.blocks.size(), {});
+    for (std::size_t b = 0; b < grid_.blocks.size(); ++b) {
+      for (int d = 0; d < 3; ++d) face_kind_[b][d].assign(geom_[b].metrics.face_layout[d].size(), FaceKind::Riemann);
+      for (const auto& p : grid_.blocks[b].patches()) {
+        if (p.type != grid::BcType::Wall && p.type != grid::BcType::Symmetry) continue;
+        const int d = p.range.normal_dir();
+        const FaceKind kind = p.range.begin[d] != 0 ? FaceKind::WallRight : FaceKind::WallLeft;
+        grid::for_each_face_cell(p.range, [&](const grid::Ijk& fc) {
+          face_kind_[b][d][geom_[b].metrics.face_layout[d].index(fc[0], fc[1], fc[2])] = kind;
+        });
+      }
     }
+  } else {
+    update_ghost_geometry(rules_, geom_);
   }
   volume_.resize(n_cells());
   volume_rate_.resize(n_cells());
@@ -56,7 +63,12 @@ void EulerSystem::rebuild_geometry(const std::vector<std::vector<Vec3>>* velocit
 void EulerSystem::set_grid_motion(const std::vector<std::vector<Vec3>>* points,
                                   const std::vector<std::vector<Vec3>>* velocities) {
   if (points != nullptr)
-    for (std::size_t b = 0; b < grid_.blocks.size(); ++b) grid_.blocks[b].points() = (*points)[b];
+    for (std::size_t b = 0; b < grid_.blocks.size(); ++b) {
+      AEROHOPF_CHECK((*points)[b].size() == grid_.blocks[b].points().size(),
+                     "grid motion: {} points for block {} of {} points", (*points)[b].size(), b + 1,
+                     grid_.blocks[b].points().size());
+      std::copy((*points)[b].begin(), (*points)[b].end(), grid_.blocks[b].points().begin());
+    }
   rebuild_geometry(velocities);
 }
 

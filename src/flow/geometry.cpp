@@ -4,16 +4,13 @@ namespace aerohopf::flow {
 
 using grid::operator+;
 
-double face_sweep_rate(const grid::Block& b, const std::vector<Vec3>& v, int d, const grid::Ijk& p) {
-  // Bilinear patch x(s,t) = a + B s + C t + D s t over the face's vertices x0..x3 (cyclic in
-  // directions d+1, d+2); xdot has the same form. Integrating xdot . (x_s x x_t) exactly:
-  grid::Ijk e1{0, 0, 0}, e2{0, 0, 0};
-  e1[(d + 1) % 3] = 1;
-  e2[(d + 2) % 3] = 1;
-  const grid::Ijk q0 = p, q1 = p + e1, q2 = p + e1 + e2, q3 = p + e2;
-  const Vec3 &x0 = b.x(q0), &x1 = b.x(q1), &x2 = b.x(q2), &x3 = b.x(q3);
-  const auto vel = [&](const grid::Ijk& q) -> const Vec3& { return v[b.point_index(q[0], q[1], q[2])]; };
-  const Vec3 &v0 = vel(q0), &v1 = vel(q1), &v2 = vel(q2), &v3 = vel(q3);
+namespace {
+
+/// The swept-volume rate of the bilinear face x0 x1 x2 x3 (cyclic) with vertex velocities v0..v3.
+/// Bilinear patch x(s,t) = a + B s + C t + D s t; xdot has the same form. Integrating
+/// xdot . (x_s x x_t) over the unit square exactly:
+inline double sweep_kernel(const Vec3& x0, const Vec3& x1, const Vec3& x2, const Vec3& x3, const Vec3& v0,
+                           const Vec3& v1, const Vec3& v2, const Vec3& v3) {
   const Vec3 B = x1 - x0, C = x3 - x0, D = x2 - x1 - x3 + x0;
   const Vec3 Bd = v1 - v0, Cd = v3 - v0, Dd = v2 - v1 - v3 + v0;
   const Vec3 bc = B.cross(C), bd = B.cross(D), dc = D.cross(C);
@@ -22,19 +19,44 @@ double face_sweep_rate(const grid::Block& b, const std::vector<Vec3>& v, int d, 
          Dd.dot(0.25 * bc + (bd + dc) / 6.0);
 }
 
+}  // namespace
+
+double face_sweep_rate(const grid::Block& b, const std::vector<Vec3>& v, int d, const grid::Ijk& p) {
+  grid::Ijk e1{0, 0, 0}, e2{0, 0, 0};
+  e1[(d + 1) % 3] = 1;
+  e2[(d + 2) % 3] = 1;
+  const grid::Ijk q0 = p, q1 = p + e1, q2 = p + e1 + e2, q3 = p + e2;
+  const auto vel = [&](const grid::Ijk& q) -> const Vec3& { return v[b.point_index(q[0], q[1], q[2])]; };
+  return sweep_kernel(b.x(q0), b.x(q1), b.x(q2), b.x(q3), vel(q0), vel(q1), vel(q2), vel(q3));
+}
+
 BlockGeometry compute_geometry(const grid::Block& b, const std::vector<Vec3>& point_velocity) {
   BlockGeometry g;
-  g.metrics = grid::compute_metrics(b);
+  compute_geometry(b, point_velocity, g);
+  return g;
+}
+
+void compute_geometry(const grid::Block& b, const std::vector<Vec3>& point_velocity, BlockGeometry& g) {
+  grid::compute_metrics(b, g.metrics);
   const auto& m = g.metrics;
   const bool moving = !point_velocity.empty();
+  const grid::Ijk np = b.n_points();
+  const std::ptrdiff_t stride[3] = {1, np[0], static_cast<std::ptrdiff_t>(np[0]) * np[1]};
   for (int d = 0; d < 3; ++d) {
     g.face_sweep[d].assign(m.face_layout[d].size(), 0.0);
     if (!moving) continue;
+    // face_sweep_rate() on flat arrays (it runs at every structural state of a moving grid).
     const grid::Ijk& n = m.face_layout[d].n;
+    const std::ptrdiff_t o1 = stride[(d + 1) % 3], o3 = stride[(d + 2) % 3], o2 = o1 + o3;
+    std::size_t f = 0;
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i)
-          g.face_sweep[d][m.face_layout[d].index(i, j, k)] = face_sweep_rate(b, point_velocity, d, {i, j, k});
+        for (int i = 0; i < n[0]; ++i, ++f) {
+          const std::ptrdiff_t p = i + stride[1] * j + stride[2] * k;
+          const Vec3* x = b.points().data() + p;
+          const Vec3* v = point_velocity.data() + p;
+          g.face_sweep[d][f] = sweep_kernel(x[0], x[o1], x[o2], x[o3], v[0], v[o1], v[o2], v[o3]);
+        }
   }
   g.volume_rate.assign(m.volume.size(), 0.0);
   if (moving) {
@@ -52,7 +74,6 @@ BlockGeometry compute_geometry(const grid::Block& b, const std::vector<Vec3>& po
           g.volume_rate[m.cell_index(i, j, k)] = rate;
         }
   }
-  return g;
 }
 
 }  // namespace aerohopf::flow

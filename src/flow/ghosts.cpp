@@ -73,6 +73,9 @@ std::vector<std::vector<GhostRule>> build_ghost_rules(const grid::MultiBlockGrid
             r.src_block = b;
             r.src = lay.index(s);
             r.src_cell = numbering.global(b, nc, s[0], s[1], s[2]);
+            r.face_dir = n;
+            r.face = fidx;
+            r.face_sign = sign;
             for (int a = 0; a < 3; ++a) r.n[a] = sign * S[a] / area;
             r.vn = sign * geom[b].face_sweep[n][fidx] / area;
           }
@@ -82,6 +85,17 @@ std::vector<std::vector<GhostRule>> build_ghost_rules(const grid::MultiBlockGrid
     }
   }
   return rules;
+}
+
+void update_ghost_geometry(std::vector<std::vector<GhostRule>>& rules, const std::vector<BlockGeometry>& geom) {
+  for (std::size_t b = 0; b < rules.size(); ++b)
+    for (GhostRule& r : rules[b]) {
+      if (r.face_dir < 0) continue;
+      const Vec3& S = geom[b].metrics.face_area[r.face_dir][r.face];
+      const double area = S.norm();
+      for (int a = 0; a < 3; ++a) r.n[a] = r.face_sign * S[a] / area;
+      r.vn = r.face_sign * geom[b].face_sweep[r.face_dir][r.face] / area;
+    }
 }
 
 }  // namespace aerohopf::flow

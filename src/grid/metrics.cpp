@@ -41,16 +41,34 @@ double cell_volume(const Block& b, const Ijk& c) {
 
 BlockMetrics compute_metrics(const Block& b) {
   BlockMetrics m;
+  compute_metrics(b, m);
+  return m;
+}
+
+void compute_metrics(const Block& b, BlockMetrics& m) {
+  // Flat-array version of face_area_vector() and cell_volume() (same formulas, same order of
+  // operations up to the reuse of each face's area): this runs at every structural state of a
+  // moving-grid solve.
   m.n_cells = b.n_cells();
+  const Ijk np = b.n_points();
+  const std::ptrdiff_t stride[3] = {1, np[0], static_cast<std::ptrdiff_t>(np[0]) * np[1]};
+  const Vec3* x = b.points().data();
   for (int d = 0; d < 3; ++d) {
     m.face_layout[d].n = m.n_cells;
     m.face_layout[d].n[d] += 1;
     auto& fa = m.face_area[d];
     fa.resize(m.face_layout[d].size());
     const Ijk& n = m.face_layout[d].n;
+    const std::ptrdiff_t o1 = stride[(d + 1) % 3], o3 = stride[(d + 2) % 3], o2 = o1 + o3;
+    std::size_t f = 0;
     for (int k = 0; k < n[2]; ++k)
-      for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i) fa[m.face_layout[d].index(i, j, k)] = face_area_vector(b, d, {i, j, k});
+      for (int j = 0; j < n[1]; ++j) {
+        const Vec3* row = x + stride[1] * j + stride[2] * k;
+        for (int i = 0; i < n[0]; ++i, ++f) {
+          const Vec3* v = row + i;
+          fa[f] = 0.5 * (v[o2] - v[0]).cross(v[o3] - v[o1]);
+        }
+      }
   }
   const std::size_t nc = b.cell_count();
   m.volume.resize(nc);
@@ -59,14 +77,24 @@ BlockMetrics compute_metrics(const Block& b) {
     for (int j = 0; j < m.n_cells[1]; ++j)
       for (int i = 0; i < m.n_cells[0]; ++i) {
         const std::size_t c = m.cell_index(i, j, k);
-        m.volume[c] = cell_volume(b, {i, j, k});
-        Vec3 s = Vec3::Zero();
-        for (int dk = 0; dk < 2; ++dk)
-          for (int dj = 0; dj < 2; ++dj)
-            for (int di = 0; di < 2; ++di) s += b.x(i + di, j + dj, k + dk);
-        m.centroid[c] = s / 8.0;
+        const Vec3* v = x + i + stride[1] * j + stride[2] * k;
+        // V = 1/3 sum_f +-(x_f - x_ref) . S_f, x_f the face's vertex mean, x_ref = v[0].
+        double v3 = 0.0;
+        for (int d = 0; d < 3; ++d) {
+          const std::ptrdiff_t o1 = stride[(d + 1) % 3], o3 = stride[(d + 2) % 3], o2 = o1 + o3;
+          for (int side = 0; side < 2; ++side) {
+            const Vec3* p = v + side * stride[d];
+            const Vec3 xf = 0.25 * (p[0] + p[o1] + p[o2] + p[o3]) - v[0];
+            Ijk fi{i, j, k};
+            fi[d] += side;
+            const double flux = xf.dot(m.face_area[d][m.face_layout[d].index(fi[0], fi[1], fi[2])]);
+            v3 += side == 1 ? flux : -flux;
+          }
+        }
+        m.volume[c] = v3 / 3.0;
+        const std::ptrdiff_t sj = stride[1], sk = stride[2];
+        m.centroid[c] = 0.125 * (v[0] + v[1] + v[sj] + v[sj + 1] + v[sk] + v[sk + 1] + v[sk + sj] + v[sk + sj + 1]);
       }
-  return m;
 }
 
 }  // namespace aerohopf::grid

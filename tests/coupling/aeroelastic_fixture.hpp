@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "aerohopf/coupling/aeroelastic_system.hpp"
+#include "aerohopf/coupling/aeroelastic_builders.hpp"
 #include "aerohopf/coupling/surface_modes.hpp"
 #include "aerohopf/grid/generators.hpp"
 #include "aerohopf/structure/structure_options.hpp"
@@ -29,18 +29,11 @@ inline AgardCoupledCase agard_coupled(const std::string& preset, double mach, in
   const double L = c.params.root_chord_m;
   c.modal = structure::modal_structure(modes, std::vector<double>(n_modes, 0.005), modes.generalized_masses[0], L,
                                        mach * 300.0);
-  const structure::ModeSet nd = coupling::to_grid_units(c.modal.modes, L);
-  double y_far = 0.0;
-  for (const auto& b : g.blocks)
-    for (const auto& x : b.points()) y_far = std::max(y_far, x.y());
-  coupling::MeshMotion motion(g, n_modes, coupling::wing_surface_modes(nd, c.params.semispan_m / L, y_far));
   flow::FlowOptions fo;
   fo.mach = mach;
   fo.order = order;
-  flow::EulerSystem flow(std::move(g), fo);
-  coupling::GeneralizedForces forces(flow, motion);
-  c.system = std::make_unique<coupling::AeroelasticSystem>(std::move(flow), std::move(motion), std::move(forces),
-                                                           c.modal.model);
+  c.system = std::make_unique<coupling::AeroelasticSystem>(
+      coupling::make_wing_system(std::move(g), fo, c.modal, c.params.semispan_m / L));
   return c;
 }
 

@@ -24,5 +24,7 @@ double face_sweep_rate(const grid::Block& b, const std::vector<Vec3>& point_velo
 
 /// Geometry of one block; `point_velocity` (empty: fixed grid) holds dx/dt at every point.
 BlockGeometry compute_geometry(const grid::Block& b, const std::vector<Vec3>& point_velocity = {});
+/// The same into existing storage (no allocation when g already has this block's sizes).
+void compute_geometry(const grid::Block& b, const std::vector<Vec3>& point_velocity, BlockGeometry& g);
 
 }  // namespace aerohopf::flow

@@ -21,6 +21,9 @@ struct GhostRule {
   GhostKind kind = GhostKind::Copy;
   double n[3] = {0, 0, 0};   ///< outward unit normal of the boundary face (physical kinds)
   double vn = 0.0;           ///< boundary normal speed along n
+  int face_dir = -1;         ///< physical kinds: the boundary face (direction, FaceLayout index,
+  std::size_t face = 0;      ///< and the sign taking its area vector outward), to refresh n
+  double face_sign = 0.0;    ///< and vn when the grid moves
 };
 
 /// Numbering of interior cells over all blocks: cell (b, i, j, k) is offset[b] + i + ni (j + nj k).
@@ -39,6 +42,9 @@ struct CellNumbering {
 std::vector<std::vector<GhostRule>> build_ghost_rules(const grid::MultiBlockGrid& g,
                                                       const std::vector<BlockGeometry>& geom,
                                                       const CellNumbering& numbering);
+
+/// Refreshes n and vn of the physical rules from moved geometry (the topology is unchanged).
+void update_ghost_geometry(std::vector<std::vector<GhostRule>>& rules, const std::vector<BlockGeometry>& geom);
 
 /// The ghost state of one rule from its source state.
 template <class T>

@@ -46,5 +46,8 @@ double cell_volume(const Block& b, const Ijk& c);
 
 /// All metrics of a block.
 BlockMetrics compute_metrics(const Block& b);
+/// The same into existing storage (no allocation when m already has this block's sizes): the
+/// moving-grid path, which recomputes the metrics at every structural state.
+void compute_metrics(const Block& b, BlockMetrics& m);
 
 }  // namespace aerohopf::grid

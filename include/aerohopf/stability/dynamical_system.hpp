@@ -1,0 +1,61 @@
+#pragma once
+// The interface every stability tool sees: dw/dt = R(w, p) with its Jacobian products, parameter
+// derivatives and (optional) shifted solves. The aeroelastic system implements it, and so can a
+// user's own ODE or PDE; steady solves, eigen starts and the Hopf system need nothing else.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <complex>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace aerohopf::stability {
+
+/// Solves (A - sigma I) z = r approximately (a preconditioner) or exactly, for complex sigma;
+/// complex vectors are pairs of real arrays of length size().
+class ShiftedSolver {
+ public:
+  virtual ~ShiftedSolver() = default;
+  /// z = (A - sigma I)^{-1} r, r = r_re + i r_im, z = z_re + i z_im (z may not alias r).
+  virtual void solve(const double* r_re, const double* r_im, double* z_re, double* z_im) = 0;
+};
+
+/// Which Jacobian an assembled matrix or shifted solver is built from.
+enum class JacobianLevel { Approximate /* e.g. first-order CFD Jacobian */, Exact };
+
+class DynamicalSystem {
+ public:
+  virtual ~DynamicalSystem() = default;
+  /// Number of state variables n.
+  virtual std::size_t size() const = 0;
+  /// Number of parameters in p.
+  virtual std::size_t n_params() const = 0;
+  /// Name of parameter k, for messages. Default "p<k>".
+  virtual std::string param_name(std::size_t k) const;
+
+  /// f = R(w, p).
+  virtual void rhs(const double* w, const std::vector<double>& p, double* f) const = 0;
+  /// y = A x with A = dR/dw(w, p). Default: central difference (R(w+hx) - R(w-hx)) / 2h,
+  /// h = 1e-7 (1 + rms w) / rms x (y = 0 for x = 0).
+  virtual void jacobian_times(const double* w, const std::vector<double>& p, const double* x, double* y) const;
+  /// df = dR/dp_k (w, p). Default: central difference with h = 6e-6 (1 + |p_k|).
+  virtual void param_derivative(const double* w, const std::vector<double>& p, std::size_t k, double* df) const;
+  /// Optional assembled Jacobian A (scalar, column-major sparse); returns false if not provided.
+  /// Default false.
+  virtual bool sparse_jacobian(const double* w, const std::vector<double>& p, JacobianLevel level,
+                               Eigen::SparseMatrix<double>& A) const;
+  /// Optional solver/preconditioner for (A - sigma I). Default: a complex sparse LU of
+  /// sparse_jacobian() if provided; else, for size() <= dense_limit, a dense complex LU of A
+  /// built column by column from jacobian_times; else nullptr.
+  virtual std::unique_ptr<ShiftedSolver> shifted_solver(const double* w, const std::vector<double>& p,
+                                                        std::complex<double> sigma, JacobianLevel level) const;
+
+  /// Largest size() for which the default shifted_solver() builds a dense Jacobian.
+  static constexpr std::size_t dense_limit = 2000;
+};
+
+/// Dense A = dR/dw(w, p), column j = jacobian_times(w, p, e_j): n products.
+Eigen::MatrixXd dense_jacobian(const DynamicalSystem& sys, const double* w, const std::vector<double>& p);
+
+}  // namespace aerohopf::stability

@@ -1,0 +1,59 @@
+#pragma once
+// The Hopf point of dw/dt = R(w, p) solved directly (METHOD.md section 2, Eq. 17-20): Newton by
+// KINSOL on R_A = [R(w, mu); A P1 + omega P2; A P2 - omega P1; q^T P1; q^T P2 - 1], in the
+// reduced form [P1, P2, mu, omega] (w0 fixed, an equilibrium for every mu) or the full form
+// [w, P1, P2, mu, omega]; mu = p[k_mu].
+#include <string>
+#include <vector>
+
+#include "aerohopf/stability/dynamical_system.hpp"
+#include "aerohopf/stability/eigen_start.hpp"
+#include "aerohopf/stability/newton_krylov.hpp"
+
+namespace aerohopf::stability {
+
+enum class HopfForm { Reduced, Full };
+
+/// Initial guess for the Hopf system, P = P1 + i P2 the eigenvector of +i omega.
+struct HopfGuess {
+  std::vector<double> w, P1, P2;
+  std::vector<double> q;  ///< fixed normalisation vector: q^T P1 = 0, q^T P2 = 1
+  double mu = 0.0, omega = 0.0;
+};
+
+/// Guess from an eigenpair lambda ~ i omega (Im lambda > 0) of A(w, mu): v is rotated by e^{i theta} so
+/// that ||Im v|| is largest (then Re v is orthogonal to Im v), q = Im v / ||Im v||, and P = v / ||Im v||,
+/// so q^T P1 = 0 and q^T P2 = 1 hold exactly; omega = Im lambda.
+HopfGuess make_hopf_guess(const RitzPair& pair, std::vector<double> w, double mu);
+
+struct HopfOptions {
+  HopfForm form = HopfForm::Reduced;
+  std::size_t k_mu = 0;   ///< which parameter is mu
+  NewtonOptions newton;   ///< tolerances, Krylov method; the first attempt uses full Newton steps
+  /// Jacobian of the shifted solver used as preconditioner in the first attempt (a retry uses Exact).
+  JacobianLevel preconditioner_level = JacobianLevel::Approximate;
+  /// After a failed attempt, retry from the guess with line search, the preconditioner refreshed at
+  /// the current (w, mu, omega) every step, and the exact Jacobian.
+  bool retry = true;
+  double equilibrium_tol = 1e-8;  ///< reduced form: ||R(w0, mu)||_inf allowed at the start and the end
+  double min_omega = 1e-8;        ///< |omega| below this is a real eigenvalue (a fold), not a Hopf point
+};
+
+struct HopfResult {
+  bool converged = false;
+  double mu = 0.0, omega = 0.0;
+  std::vector<double> P1, P2, w;
+  int attempts = 0;
+  long newton_steps = 0;                   ///< of the last attempt
+  std::vector<long> linear_iterations;     ///< Krylov iterations per Newton step (last attempt)
+  std::vector<double> residual_history;    ///< ||R_A||_inf per Newton iterate (last attempt)
+  std::string message;                     ///< empty when converged; else every attempt's reason
+};
+
+/// Solves R_A(w_A) = 0 from the guess; p supplies the fixed parameters (p[k_mu] is replaced by mu).
+/// Never throws for a failed solve: the reason (KINSOL flag name, singular preconditioner, ...)
+/// is in the result. Throws aerohopf::Error for inconsistent input sizes.
+HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const HopfGuess& guess,
+                      const HopfOptions& options = {});
+
+}  // namespace aerohopf::stability

@@ -1,0 +1,63 @@
+#pragma once
+// Inexact Newton-Krylov for F(u) = 0 by KINSOL: matrix-free J v and a user right preconditioner
+// as std::function, SPGMR or SPFGMR, plain Newton or line search. The steady-state and Hopf
+// solvers are built on it. A failure is reported with KINSOL's flag name and its own message.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "aerohopf/sundials/context.hpp"
+
+namespace aerohopf::stability {
+
+struct NewtonProblem {
+  /// f = F(u).
+  std::function<void(const double* u, double* f)> residual;
+  /// jv = J(u) v; required.
+  std::function<void(const double* u, const double* v, double* jv)> jacobian_times;
+  /// Builds the preconditioner at u (called by KINSOL every max_setup_calls steps, and when a
+  /// linear solve fails with a stale one). May be empty.
+  std::function<void(const double* u)> setup;
+  /// z ~ J(u)^{-1} r (right preconditioning); empty for none.
+  std::function<void(const double* u, const double* r, double* z)> precondition;
+};
+
+struct NewtonOptions {
+  int max_iters = 50;
+  double ftol = 1e-10;      ///< on the scaled residual ||D_F F||_inf
+  double step_tol = 1e-10;  ///< on KINSOL's scaled step max_i |du_i| / (|u_i| + 1 / D_u,i)
+  bool line_search = false;  ///< KIN_LINESEARCH instead of KIN_NONE (full Newton steps)
+  int max_setup_calls = 10;  ///< Newton steps between preconditioner setups (KINSetMaxSetupCalls)
+  enum class Krylov { Gmres, Fgmres } krylov = Krylov::Gmres;
+  int krylov_dim = 30;   ///< GMRES restart length
+  int max_restarts = 2;  ///< GMRES restarts per linear solve
+  /// Linear tolerance ||F + J du|| <= eta ||F||: Eisenstat-Walker choice 2 (quadratic
+  /// convergence, KINSOL's egamma = 0.9, ealpha = 2) or the constant eta below.
+  enum class Forcing { EisenstatWalker, Constant } forcing = Forcing::EisenstatWalker;
+  double eta = 1e-4;
+  std::vector<double> u_scale, f_scale;  ///< D_u, D_F; empty: ones
+};
+
+struct NewtonResult {
+  /// Recomputed ||D_F F||_inf <= ftol, and the last step <= step_tol or ||D_F F||_inf <= 1e-3 ftol
+  /// (then the next update, about ||J^{-1} F||, is negligible).
+  bool converged = false;
+  int flag = 0;           ///< KINSol's return value
+  std::string flag_name;  ///< e.g. "KIN_MAXITER_REACHED"
+  std::string message;    ///< empty when converged; else why (KINSOL's own text included)
+  long iterations = 0, linear_iterations = 0, residual_evals = 0, setups = 0;
+  std::vector<double> residual_history;         ///< ||D_F F||_inf at u_0, u_1, ..., final
+  std::vector<long> linear_iterations_per_step;  ///< GMRES iterations of each Newton step
+  double final_residual = 0.0, last_step = 0.0;
+};
+
+/// Solves F(u) = 0 from the initial guess in u (overwritten by the last iterate). Never throws
+/// for non-convergence; an exception from a callback (other than a residual failure KINSOL
+/// recovered from) is rethrown after KINSol returns.
+NewtonResult newton_krylov(aerohopf::sundials::Context& ctx, std::vector<double>& u, const NewtonProblem& problem,
+                           const NewtonOptions& options = {});
+
+/// KINSOL's name for a KINSol return flag.
+const char* kinsol_flag_name(int flag);
+
+}  // namespace aerohopf::stability

@@ -1,0 +1,82 @@
+// Default implementations of DynamicalSystem: finite-difference Jacobian and parameter
+// products, and the fallback shifted solvers (sparse LU of an assembled Jacobian, or a dense LU
+// of a Jacobian built from n Jacobian-vector products for small systems).
+#include "aerohopf/stability/dynamical_system.hpp"
+
+#include <cmath>
+
+#include "aerohopf/core/error.hpp"
+#include "aerohopf/stability/shifted_lu.hpp"
+
+namespace aerohopf::stability {
+
+namespace {
+
+double rms(const double* v, std::size_t n) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < n; ++i) s += v[i] * v[i];
+  return n == 0 ? 0.0 : std::sqrt(s / static_cast<double>(n));
+}
+
+}  // namespace
+
+std::string DynamicalSystem::param_name(std::size_t k) const { return "p" + std::to_string(k); }
+
+void DynamicalSystem::jacobian_times(const double* w, const std::vector<double>& p, const double* x,
+                                     double* y) const {
+  const std::size_t n = size();
+  const double x_rms = rms(x, n);
+  if (x_rms == 0.0) {
+    std::fill(y, y + n, 0.0);
+    return;
+  }
+  const double h = 1e-7 * (1.0 + rms(w, n)) / x_rms;
+  std::vector<double> wp(n), fm(n);
+  for (std::size_t i = 0; i < n; ++i) wp[i] = w[i] + h * x[i];
+  rhs(wp.data(), p, y);
+  for (std::size_t i = 0; i < n; ++i) wp[i] = w[i] - h * x[i];
+  rhs(wp.data(), p, fm.data());
+  for (std::size_t i = 0; i < n; ++i) y[i] = (y[i] - fm[i]) / (2.0 * h);
+}
+
+void DynamicalSystem::param_derivative(const double* w, const std::vector<double>& p, std::size_t k,
+                                       double* df) const {
+  AEROHOPF_CHECK(k < p.size(), "param_derivative: parameter index {} out of range (n_params = {})", k, p.size());
+  const std::size_t n = size();
+  const double h = 6e-6 * (1.0 + std::abs(p[k]));
+  std::vector<double> pp = p, fm(n);
+  pp[k] = p[k] + h;
+  rhs(w, pp, df);
+  pp[k] = p[k] - h;
+  rhs(w, pp, fm.data());
+  for (std::size_t i = 0; i < n; ++i) df[i] = (df[i] - fm[i]) / (2.0 * h);
+}
+
+bool DynamicalSystem::sparse_jacobian(const double* /*w*/, const std::vector<double>& /*p*/,
+                                      JacobianLevel /*level*/, Eigen::SparseMatrix<double>& /*A*/) const {
+  return false;
+}
+
+std::unique_ptr<ShiftedSolver> DynamicalSystem::shifted_solver(const double* w, const std::vector<double>& p,
+                                                               std::complex<double> sigma,
+                                                               JacobianLevel level) const {
+  Eigen::SparseMatrix<double> a;
+  if (sparse_jacobian(w, p, level, a)) return std::make_unique<SparseShiftedLu>(a, sigma);
+  if (size() <= dense_limit) return std::make_unique<DenseShiftedLu>(dense_jacobian(*this, w, p), sigma);
+  return nullptr;
+}
+
+Eigen::MatrixXd dense_jacobian(const DynamicalSystem& sys, const double* w, const std::vector<double>& p) {
+  const std::size_t n = sys.size();
+  const auto ni = static_cast<Eigen::Index>(n);
+  Eigen::MatrixXd a(ni, ni);
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(ni);
+  for (Eigen::Index j = 0; j < ni; ++j) {
+    e[j] = 1.0;
+    sys.jacobian_times(w, p, e.data(), a.col(j).data());
+    e[j] = 0.0;
+  }
+  return a;
+}
+
+}  // namespace aerohopf::stability

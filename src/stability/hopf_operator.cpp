@@ -1,0 +1,237 @@
+// HopfOperator: R_A, its Newton-matrix product and the bordered block preconditioner. The
+// mixed second derivatives (A P)_mu and (A P)_w dw are central differences of jacobian_times with
+// h ~ eps^(1/3), the optimum when jacobian_times itself is exact (or accurate to ~1e-9).
+#include "hopf_operator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "aerohopf/core/error.hpp"
+
+namespace aerohopf::stability::detail {
+
+namespace {
+
+constexpr double fd_step = 6e-6;  // ~ eps^(1/3)
+
+double dot(const std::vector<double>& a, const double* b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  return s;
+}
+
+double rms(const double* v, std::size_t n) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < n; ++i) s += v[i] * v[i];
+  return std::sqrt(s / static_cast<double>(n));
+}
+
+}  // namespace
+
+HopfOperator::HopfOperator(const DynamicalSystem& sys, std::vector<double> p, const HopfGuess& g, const HopfOptions& o,
+                           JacobianLevel level)
+    : sys_(sys), p_(std::move(p)), q_(g.q), w0_(g.w), k_(o.k_mu), n_(sys.size()),
+      off_p1_(o.form == HopfForm::Full ? sys.size() : 0), full_(o.form == HopfForm::Full), level_(level) {
+  for (auto* v : {&ap1_mu_, &ap2_mu_, &r_mu_, &dw_mu_, &t1_, &t2_, &t3_, &re_, &im_, &zr_, &zi_}) v->assign(n_, 0.0);
+  for (auto* v : {&z_mu_, &z_om_, &b_, &z0_}) v->assign(n_, Complex(0.0, 0.0));
+}
+
+std::vector<double> HopfOperator::pack(const HopfGuess& g) const {
+  std::vector<double> u(size());
+  if (full_) std::copy(g.w.begin(), g.w.end(), u.begin());
+  std::copy(g.P1.begin(), g.P1.end(), u.begin() + static_cast<std::ptrdiff_t>(off_p1_));
+  std::copy(g.P2.begin(), g.P2.end(), u.begin() + static_cast<std::ptrdiff_t>(off_p1_ + n_));
+  u[off_p1_ + 2 * n_] = g.mu;
+  u[off_p1_ + 2 * n_ + 1] = g.omega;
+  return u;
+}
+
+void HopfOperator::unpack(const std::vector<double>& u, HopfResult& r) const {
+  const auto at = [&](std::size_t i) { return u.begin() + static_cast<std::ptrdiff_t>(i); };
+  r.w = full_ ? std::vector<double>(u.begin(), at(n_)) : w0_;
+  r.P1.assign(at(off_p1_), at(off_p1_ + n_));
+  r.P2.assign(at(off_p1_ + n_), at(off_p1_ + 2 * n_));
+  r.mu = u[off_p1_ + 2 * n_];
+  r.omega = u[off_p1_ + 2 * n_ + 1];
+}
+
+HopfOperator::State HopfOperator::state(const double* u) {
+  State s{full_ ? u : w0_.data(), u + off_p1_, u + off_p1_ + n_, u[off_p1_ + 2 * n_], u[off_p1_ + 2 * n_ + 1]};
+  p_[k_] = s.mu;
+  return s;
+}
+
+void HopfOperator::residual(const double* u, double* f) {
+  const State s = state(u);
+  double* f1 = f + off_p1_;
+  double* f2 = f1 + n_;
+  if (full_) sys_.rhs(s.w, p_, f);
+  sys_.jacobian_times(s.w, p_, s.p1, f1);
+  sys_.jacobian_times(s.w, p_, s.p2, f2);
+  for (std::size_t i = 0; i < n_; ++i) {
+    f1[i] += s.omega * s.p2[i];
+    f2[i] -= s.omega * s.p1[i];
+  }
+  f[off_p1_ + 2 * n_] = dot(q_, s.p1);
+  f[off_p1_ + 2 * n_ + 1] = dot(q_, s.p2) - 1.0;
+}
+
+void HopfOperator::linearise(const double* u) {
+  if (lin_valid_ && std::equal(u, u + size(), lin_u_.begin())) return;
+  const State s = state(u);
+  const double h = fd_step * (1.0 + std::abs(s.mu));
+  std::vector<double> pp = p_;
+  for (int pass = 0; pass < 2; ++pass) {
+    const double* pv = pass == 0 ? s.p1 : s.p2;
+    auto& out = pass == 0 ? ap1_mu_ : ap2_mu_;
+    pp[k_] = s.mu + h;
+    sys_.jacobian_times(s.w, pp, pv, t1_.data());
+    pp[k_] = s.mu - h;
+    sys_.jacobian_times(s.w, pp, pv, t2_.data());
+    for (std::size_t i = 0; i < n_; ++i) out[i] = (t1_[i] - t2_[i]) / (2.0 * h);
+  }
+  if (full_) sys_.param_derivative(s.w, p_, k_, r_mu_.data());
+  lin_u_.assign(u, u + size());
+  lin_valid_ = true;
+}
+
+void HopfOperator::d_ap_dw(const State& s, const double* dw, double* d1, double* d2) {
+  const double dw_rms = rms(dw, n_);
+  if (dw_rms == 0.0) {
+    std::fill(d1, d1 + n_, 0.0);
+    std::fill(d2, d2 + n_, 0.0);
+    return;
+  }
+  const double h = fd_step * (1.0 + rms(s.w, n_)) / dw_rms;
+  std::vector<double> wp(n_), wm(n_), tmp(n_);
+  for (std::size_t i = 0; i < n_; ++i) {
+    wp[i] = s.w[i] + h * dw[i];
+    wm[i] = s.w[i] - h * dw[i];
+  }
+  sys_.jacobian_times(wp.data(), p_, s.p1, d1);
+  sys_.jacobian_times(wm.data(), p_, s.p1, tmp.data());
+  for (std::size_t i = 0; i < n_; ++i) d1[i] = (d1[i] - tmp[i]) / (2.0 * h);
+  sys_.jacobian_times(wp.data(), p_, s.p2, d2);
+  sys_.jacobian_times(wm.data(), p_, s.p2, tmp.data());
+  for (std::size_t i = 0; i < n_; ++i) d2[i] = (d2[i] - tmp[i]) / (2.0 * h);
+}
+
+void HopfOperator::jacobian_times(const double* u, const double* v, double* jv) {
+  linearise(u);
+  const State s = state(u);
+  const double* vx = v + off_p1_;
+  const double* vy = vx + n_;
+  const double dmu = v[off_p1_ + 2 * n_], dom = v[off_p1_ + 2 * n_ + 1];
+  double* j1 = jv + off_p1_;
+  double* j2 = j1 + n_;
+  sys_.jacobian_times(s.w, p_, vx, j1);
+  sys_.jacobian_times(s.w, p_, vy, j2);
+  for (std::size_t i = 0; i < n_; ++i) {
+    j1[i] += s.omega * vy[i] + ap1_mu_[i] * dmu + s.p2[i] * dom;
+    j2[i] += -s.omega * vx[i] + ap2_mu_[i] * dmu - s.p1[i] * dom;
+  }
+  if (full_) {
+    sys_.jacobian_times(s.w, p_, v, jv);
+    d_ap_dw(s, v, t1_.data(), t2_.data());
+    for (std::size_t i = 0; i < n_; ++i) {
+      jv[i] += r_mu_[i] * dmu;
+      j1[i] += t1_[i];
+      j2[i] += t2_[i];
+    }
+  }
+  jv[off_p1_ + 2 * n_] = dot(q_, vx);
+  jv[off_p1_ + 2 * n_ + 1] = dot(q_, vy);
+}
+
+void HopfOperator::complex_solve(ShiftedSolver& m, const std::vector<Complex>& b, std::vector<Complex>& z) {
+  for (std::size_t i = 0; i < n_; ++i) {
+    re_[i] = b[i].real();
+    im_[i] = b[i].imag();
+  }
+  m.solve(re_.data(), im_.data(), zr_.data(), zi_.data());
+  for (std::size_t i = 0; i < n_; ++i) z[i] = Complex(zr_[i], zi_[i]);
+}
+
+void HopfOperator::setup(const double* u) {
+  linearise(u);
+  const State s = state(u);
+  pre_p_ = p_;
+  pw_.assign(s.w, s.w + n_);
+  pp1_.assign(s.p1, s.p1 + n_);
+  pp2_.assign(s.p2, s.p2 + n_);
+  pre_mu_ = s.mu;
+  m_ = sys_.shifted_solver(s.w, p_, Complex(0.0, s.omega), level_);
+  if (!m_) fail("Hopf preconditioner: the system (n = {}) provides no shifted solver for A - i omega I", n_);
+  if (full_) {
+    a0_ = sys_.shifted_solver(s.w, p_, 0.0, level_);
+    if (!a0_) fail("Hopf preconditioner: the system (n = {}) provides no shifted solver for A", n_);
+  }
+  // Bordering columns: M z_mu = (AP1)_mu + i (AP2)_mu, M z_om = P2 - i P1, M = A - i omega I.
+  // Full form: mu also moves w, by dw_mu = A^{-1} R_mu, so the mu column becomes the total
+  // derivative (AP)_mu - (AP)_w dw_mu (exact block elimination of the equilibrium rows).
+  for (std::size_t i = 0; i < n_; ++i) b_[i] = Complex(ap1_mu_[i], ap2_mu_[i]);
+  if (full_) {
+    std::fill(im_.begin(), im_.end(), 0.0);
+    a0_->solve(r_mu_.data(), im_.data(), dw_mu_.data(), zi_.data());
+    d_ap_dw(s, dw_mu_.data(), t1_.data(), t2_.data());
+    for (std::size_t i = 0; i < n_; ++i) b_[i] -= Complex(t1_[i], t2_[i]);
+  }
+  complex_solve(*m_, b_, z_mu_);
+  for (std::size_t i = 0; i < n_; ++i) b_[i] = Complex(s.p2[i], -s.p1[i]);
+  complex_solve(*m_, b_, z_om_);
+  double sm[2][2] = {{0, 0}, {0, 0}};
+  for (std::size_t i = 0; i < n_; ++i) {
+    sm[0][0] += q_[i] * z_mu_[i].real();
+    sm[0][1] += q_[i] * z_om_[i].real();
+    sm[1][0] += q_[i] * z_mu_[i].imag();
+    sm[1][1] += q_[i] * z_om_[i].imag();
+  }
+  const double det = sm[0][0] * sm[1][1] - sm[0][1] * sm[1][0];
+  const double scale = std::max({std::abs(sm[0][0]), std::abs(sm[0][1]), std::abs(sm[1][0]), std::abs(sm[1][1])});
+  if (!(std::abs(det) > 1e-13 * scale * scale)) {
+    fail("Hopf preconditioner: the 2x2 Schur system for (d{}, d omega) is singular at {} = {:.6g}, omega = {:.6g} "
+         "(|det| = {:.1e}, scale {:.1e}): {} does not move the critical eigenvalue, or the eigenvector guess is degenerate",
+         sys_.param_name(k_), sys_.param_name(k_), s.mu, s.omega, std::abs(det), scale, sys_.param_name(k_));
+  }
+  s_inv_[0][0] = sm[1][1] / det;
+  s_inv_[0][1] = -sm[0][1] / det;
+  s_inv_[1][0] = -sm[1][0] / det;
+  s_inv_[1][1] = sm[0][0] / det;
+}
+
+void HopfOperator::precondition(const double* r, double* z) {
+  AEROHOPF_CHECK(m_ != nullptr, "Hopf preconditioner used before setup");
+  const double* r1 = r + off_p1_;
+  const double* r2 = r1 + n_;
+  for (std::size_t i = 0; i < n_; ++i) b_[i] = Complex(r1[i], r2[i]);
+  if (full_) {  // dw0 = A^{-1} r_w, then remove the (AP)_w dw0 coupling from the eigenvector rows
+    std::fill(im_.begin(), im_.end(), 0.0);
+    a0_->solve(r, im_.data(), z, zi_.data());
+    std::swap(p_, pre_p_);  // d_ap_dw at the frozen setup point
+    d_ap_dw(State{pw_.data(), pp1_.data(), pp2_.data(), pre_mu_, 0.0}, z, t1_.data(), t2_.data());
+    std::swap(p_, pre_p_);
+    for (std::size_t i = 0; i < n_; ++i) b_[i] -= Complex(t1_[i], t2_[i]);
+  }
+  complex_solve(*m_, b_, z0_);
+  double g3 = -r[off_p1_ + 2 * n_], g4 = -r[off_p1_ + 2 * n_ + 1];
+  for (std::size_t i = 0; i < n_; ++i) {
+    g3 += q_[i] * z0_[i].real();
+    g4 += q_[i] * z0_[i].imag();
+  }
+  const double dmu = s_inv_[0][0] * g3 + s_inv_[0][1] * g4;
+  const double dom = s_inv_[1][0] * g3 + s_inv_[1][1] * g4;
+  double* z1 = z + off_p1_;
+  double* z2 = z1 + n_;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const Complex zi = z0_[i] - z_mu_[i] * dmu - z_om_[i] * dom;
+    z1[i] = zi.real();
+    z2[i] = zi.imag();
+  }
+  if (full_) {
+    for (std::size_t i = 0; i < n_; ++i) z[i] -= dw_mu_[i] * dmu;  // dw = dw0 - dw_mu dmu
+  }
+  z[off_p1_ + 2 * n_] = dmu;
+  z[off_p1_ + 2 * n_ + 1] = dom;
+}
+
+}  // namespace aerohopf::stability::detail

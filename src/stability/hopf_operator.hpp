@@ -1,0 +1,61 @@
+#pragma once
+// Internal: the Hopf system R_A of hopf_system.hpp as the residual, Newton-matrix product and
+// bordered preconditioner that newton_krylov needs. Unknown layout: [w (full form only), P1, P2,
+// mu, omega]. Not installed: only solve_hopf uses it.
+#include <complex>
+#include <memory>
+#include <vector>
+
+#include "aerohopf/stability/hopf_system.hpp"
+
+namespace aerohopf::stability::detail {
+
+class HopfOperator {
+ public:
+  HopfOperator(const DynamicalSystem& sys, std::vector<double> p, const HopfGuess& guess, const HopfOptions& o,
+               JacobianLevel level);
+  std::size_t size() const { return off_p1_ + 2 * n_ + 2; }
+  /// Packs a guess into the unknown vector.
+  std::vector<double> pack(const HopfGuess& g) const;
+  /// Copies mu, omega, P1, P2 and w out of an unknown vector.
+  void unpack(const std::vector<double>& u, HopfResult& r) const;
+
+  /// f = R_A(u) (Eq. 17-18).
+  void residual(const double* u, double* f);
+  /// jv = R_A'(u) v (Eq. 19), the (AP)_w and (AP)_mu blocks by central differences of A x.
+  void jacobian_times(const double* u, const double* v, double* jv);
+  /// Factors the shifted solvers at the current (w, mu, i omega) and the bordering columns.
+  void setup(const double* u);
+  /// z ~ R_A'^{-1} r by block elimination: the equilibrium rows with A^{-1} (full form), then the
+  /// eigenvector rows with M = A - i omega I (real form), bordered by the (mu, omega) columns
+  /// and a 2x2 Schur system for (dmu, domega) from the rows q^T P1, q^T P2. Exact when the
+  /// shifted solvers are exact and the setup point is the current iterate.
+  void precondition(const double* r, double* z);
+
+ private:
+  using Complex = std::complex<double>;
+  struct State {  // a view of u with p(mu)
+    const double *w, *p1, *p2;
+    double mu, omega;
+  };
+  State state(const double* u);
+  void linearise(const double* u);  // (AP1)_mu, (AP2)_mu, R_mu at u, cached
+  void d_ap_dw(const State& s, const double* dw, double* d1, double* d2);
+  void complex_solve(ShiftedSolver& m, const std::vector<Complex>& b, std::vector<Complex>& z);
+
+  const DynamicalSystem& sys_;
+  std::vector<double> p_, q_, w0_;
+  std::size_t k_, n_, off_p1_;
+  bool full_;
+  JacobianLevel level_;
+  std::vector<double> lin_u_, ap1_mu_, ap2_mu_, r_mu_, t1_, t2_, t3_;
+  bool lin_valid_ = false;
+  // preconditioner, frozen at the setup point
+  std::unique_ptr<ShiftedSolver> m_, a0_;
+  std::vector<double> dw_mu_, pw_, pp1_, pp2_, pre_p_, re_, im_, zr_, zi_;
+  double pre_mu_ = 0.0;
+  std::vector<Complex> z_mu_, z_om_, b_, z0_;
+  double s_inv_[2][2] = {{0, 0}, {0, 0}};
+};
+
+}  // namespace aerohopf::stability::detail

@@ -1,0 +1,280 @@
+// newton_krylov on KINSOL + SUNLinSol SPGMR/SPFGMR. A Session holds the C++ callbacks and a
+// CallbackGuard; the C trampolines reach it through KINSOL's user data. The session also keeps
+// the per-step history KINSOL does not expose: a new Newton step starts whenever a linear-solver
+// callback sees a new iterate u.
+#include "aerohopf/stability/newton_krylov.hpp"
+
+#include <kinsol/kinsol.h>
+#include <kinsol/kinsol_ls.h>
+#include <sunlinsol/sunlinsol_spfgmr.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+
+#include "aerohopf/core/error.hpp"
+#include "aerohopf/sundials/nvector.hpp"
+#include "aerohopf/sundials/trampoline.hpp"
+
+namespace aerohopf::stability {
+
+namespace sun = aerohopf::sundials;
+
+namespace {
+
+struct KinDeleter {
+  void operator()(void* mem) const noexcept { KINFree(&mem); }
+};
+struct LsDeleter {
+  void operator()(SUNLinearSolver s) const noexcept { SUNLinSolFree(s); }
+};
+
+struct Session {
+  const NewtonProblem* problem = nullptr;
+  std::size_t n = 0;
+  std::vector<double> fscale, uscale;
+  void* mem = nullptr;
+  sun::CallbackGuard guard;
+  NewtonResult* result = nullptr;
+  std::string kinsol_message;
+  std::vector<double> step_start, last_f_u, z;
+  double last_f_norm = 0.0;
+  bool has_f = false;  // last_f_u holds the point of the latest residual evaluation
+  long lin_at_step_start = 0;
+  bool in_step = false;
+
+  double scaled_max(const double* f) const {
+    double m = 0.0;
+    for (std::size_t i = 0; i < n; ++i) m = std::max(m, std::abs(fscale[i] * f[i]));
+    return m;
+  }
+  long lin_iters() const {
+    long nli = 0;
+    KINGetNumLinIters(mem, &nli);
+    return nli;
+  }
+  // Called from every linear-solver callback: records the start of a new Newton step.
+  void note_iterate(const double* u) {
+    if (in_step && std::equal(u, u + n, step_start.begin())) return;
+    const long nli = lin_iters();
+    if (in_step) result->linear_iterations_per_step.push_back(nli - lin_at_step_start);
+    lin_at_step_start = nli;
+    step_start.assign(u, u + n);
+    in_step = true;
+    if (!has_f || !std::equal(u, u + n, last_f_u.begin())) {  // not seen by the residual: evaluate it
+      std::vector<double> f(n);
+      problem->residual(u, f.data());
+      last_f_norm = scaled_max(f.data());
+    }
+    result->residual_history.push_back(last_f_norm);
+  }
+};
+
+Session& session(void* user) { return *static_cast<Session*>(user); }
+
+int sys_fn(N_Vector u, N_Vector f, void* user) {
+  Session& s = session(user);
+  return s.guard.run(sun::CallbackKind::Residual, [&] {
+    const double* uu = sun::data(u);
+    double* ff = sun::data(f);
+    s.problem->residual(uu, ff);
+    for (std::size_t i = 0; i < s.n; ++i) {
+      if (!std::isfinite(ff[i])) throw sun::RecoverableError(fmt::format("residual component {} is not finite", i));
+    }
+    s.last_f_u.assign(uu, uu + s.n);
+    s.has_f = true;
+    s.last_f_norm = s.scaled_max(ff);
+  });
+}
+
+int jtimes_fn(N_Vector v, N_Vector jv, N_Vector u, sun::boolean* new_u, void* user) {
+  Session& s = session(user);
+  return s.guard.run(sun::CallbackKind::Other, [&] {
+    s.note_iterate(sun::data(u));
+    s.problem->jacobian_times(sun::data(u), sun::data(v), sun::data(jv));
+    *new_u = SUNFALSE;
+  });
+}
+
+int psetup_fn(N_Vector u, N_Vector, N_Vector, N_Vector, void* user) {
+  Session& s = session(user);
+  return s.guard.run(sun::CallbackKind::Other, [&] {
+    s.note_iterate(sun::data(u));
+    if (s.problem->setup) s.problem->setup(sun::data(u));
+    ++s.result->setups;
+  });
+}
+
+int psolve_fn(N_Vector u, N_Vector, N_Vector, N_Vector, N_Vector v, void* user) {
+  Session& s = session(user);
+  return s.guard.run(sun::CallbackKind::Other, [&] {
+    s.note_iterate(sun::data(u));
+    double* vv = sun::data(v);
+    s.problem->precondition(sun::data(u), vv, s.z.data());
+    std::copy(s.z.begin(), s.z.end(), vv);
+  });
+}
+
+void err_handler(int /*code*/, const char* /*module*/, const char* function, char* msg, void* user) {
+  auto& text = *static_cast<std::string*>(user);
+  text = fmt::format("{}: {}", function, msg);
+}
+
+void check(int flag, const char* what) {
+  if (flag != KIN_SUCCESS) fail("newton_krylov: {} failed: {} ({})", what, kinsol_flag_name(flag), flag);
+}
+
+const char* flag_meaning(int flag) {
+  switch (flag) {
+    case KIN_STEP_LT_STPTOL: return "the step fell below step_tol while the residual is still above ftol (stalled)";
+    case KIN_LINESEARCH_NONCONV: return "the line search found no acceptable step";
+    case KIN_MAXITER_REACHED: return "the Newton iteration limit was reached";
+    case KIN_MXNEWT_5X_EXCEEDED: return "five consecutive steps exceeded the maximum Newton step (diverging)";
+    case KIN_LINESEARCH_BCFAIL: return "the line search could not satisfy the beta condition";
+    case KIN_LINSOLV_NO_RECOVERY: return "the Krylov solve failed even with a fresh preconditioner";
+    case KIN_LSETUP_FAIL: return "the preconditioner setup failed";
+    case KIN_LSOLVE_FAIL: return "the linear solve failed unrecoverably";
+    case KIN_SYSFUNC_FAIL: return "the residual evaluation failed unrecoverably";
+    case KIN_FIRST_SYSFUNC_ERR: return "the residual failed at the initial guess";
+    case KIN_REPTD_SYSFUNC_ERR: return "the residual failed repeatedly";
+    default: return "";
+  }
+}
+
+SUNLinearSolver make_krylov(N_Vector tmpl, const NewtonOptions& o, bool precond, SUNContext ctx) {
+  const int pretype = precond ? SUN_PREC_RIGHT : SUN_PREC_NONE;
+  SUNLinearSolver ls = o.krylov == NewtonOptions::Krylov::Gmres ? SUNLinSol_SPGMR(tmpl, pretype, o.krylov_dim, ctx)
+                                                                 : SUNLinSol_SPFGMR(tmpl, pretype, o.krylov_dim, ctx);
+  if (ls == nullptr) fail("newton_krylov: could not create the Krylov solver (dimension {})", o.krylov_dim);
+  const int flag = o.krylov == NewtonOptions::Krylov::Gmres ? SUNLinSol_SPGMRSetMaxRestarts(ls, o.max_restarts)
+                                                            : SUNLinSol_SPFGMRSetMaxRestarts(ls, o.max_restarts);
+  if (flag != SUNLS_SUCCESS) {
+    SUNLinSolFree(ls);
+    fail("newton_krylov: SetMaxRestarts({}) failed ({})", o.max_restarts, flag);
+  }
+  return ls;
+}
+
+void configure(void* mem, const NewtonOptions& o) {
+  check(KINSetNumMaxIters(mem, o.max_iters), "KINSetNumMaxIters");
+  check(KINSetFuncNormTol(mem, 1e-3 * o.ftol), "KINSetFuncNormTol");
+  check(KINSetScaledStepTol(mem, o.step_tol), "KINSetScaledStepTol");
+  check(KINSetMaxSetupCalls(mem, o.max_setup_calls), "KINSetMaxSetupCalls");
+  if (o.forcing == NewtonOptions::Forcing::Constant) {
+    check(KINSetEtaForm(mem, KIN_ETACONSTANT), "KINSetEtaForm");
+    check(KINSetEtaConstValue(mem, o.eta), "KINSetEtaConstValue");
+  } else {
+    check(KINSetEtaForm(mem, KIN_ETACHOICE2), "KINSetEtaForm");
+  }
+  check(KINSetPrintLevel(mem, 0), "KINSetPrintLevel");
+}
+
+}  // namespace
+
+const char* kinsol_flag_name(int flag) {
+  switch (flag) {
+    case KIN_SUCCESS: return "KIN_SUCCESS";
+    case KIN_INITIAL_GUESS_OK: return "KIN_INITIAL_GUESS_OK";
+    case KIN_STEP_LT_STPTOL: return "KIN_STEP_LT_STPTOL";
+    case KIN_WARNING: return "KIN_WARNING";
+    case KIN_MEM_NULL: return "KIN_MEM_NULL";
+    case KIN_ILL_INPUT: return "KIN_ILL_INPUT";
+    case KIN_NO_MALLOC: return "KIN_NO_MALLOC";
+    case KIN_MEM_FAIL: return "KIN_MEM_FAIL";
+    case KIN_LINESEARCH_NONCONV: return "KIN_LINESEARCH_NONCONV";
+    case KIN_MAXITER_REACHED: return "KIN_MAXITER_REACHED";
+    case KIN_MXNEWT_5X_EXCEEDED: return "KIN_MXNEWT_5X_EXCEEDED";
+    case KIN_LINESEARCH_BCFAIL: return "KIN_LINESEARCH_BCFAIL";
+    case KIN_LINSOLV_NO_RECOVERY: return "KIN_LINSOLV_NO_RECOVERY";
+    case KIN_LINIT_FAIL: return "KIN_LINIT_FAIL";
+    case KIN_LSETUP_FAIL: return "KIN_LSETUP_FAIL";
+    case KIN_LSOLVE_FAIL: return "KIN_LSOLVE_FAIL";
+    case KIN_SYSFUNC_FAIL: return "KIN_SYSFUNC_FAIL";
+    case KIN_FIRST_SYSFUNC_ERR: return "KIN_FIRST_SYSFUNC_ERR";
+    case KIN_REPTD_SYSFUNC_ERR: return "KIN_REPTD_SYSFUNC_ERR";
+    case KIN_VECTOROP_ERR: return "KIN_VECTOROP_ERR";
+    case KIN_CONTEXT_ERR: return "KIN_CONTEXT_ERR";
+    default: return "unknown KINSOL flag";
+  }
+}
+
+namespace {
+
+// The outcome after KINSol returned: counters, the recomputed residual and last step, verdict.
+void summarise(Session& s, const std::vector<double>& u, const NewtonOptions& o, NewtonResult& r) {
+  KINGetNumNonlinSolvIters(s.mem, &r.iterations);
+  KINGetNumLinIters(s.mem, &r.linear_iterations);
+  KINGetNumFuncEvals(s.mem, &r.residual_evals);
+  if (s.in_step) r.linear_iterations_per_step.push_back(r.linear_iterations - s.lin_at_step_start);
+  std::vector<double> f(s.n);
+  s.problem->residual(u.data(), f.data());
+  r.final_residual = s.scaled_max(f.data());
+  if (!s.in_step || !std::equal(u.begin(), u.end(), s.step_start.begin())) r.residual_history.push_back(r.final_residual);
+  r.last_step = 0.0;
+  if (s.in_step) {
+    for (std::size_t i = 0; i < s.n; ++i) {
+      const double d = std::abs(u[i] - s.step_start[i]) / (std::abs(u[i]) + 1.0 / s.uscale[i]);
+      r.last_step = std::max(r.last_step, d);
+    }
+  }
+  r.converged = r.flag >= 0 && r.final_residual <= o.ftol &&
+                (r.last_step <= o.step_tol || r.final_residual <= 1e-3 * o.ftol);
+  if (r.converged) return;
+  r.message = fmt::format("{} after {} Newton steps ({} Krylov iterations): residual {:.2e} (asked {:.1e}), last step {:.1e}",
+                          r.flag_name, r.iterations, r.linear_iterations, r.final_residual, o.ftol, r.last_step);
+  if (*flag_meaning(r.flag) != '\0') r.message += fmt::format(": {}", flag_meaning(r.flag));
+  if (!s.kinsol_message.empty()) r.message += fmt::format(" [KINSOL {}]", s.kinsol_message);
+  long lin_flag = 0;
+  if (KINGetLastLinFlag(s.mem, &lin_flag) == KIN_SUCCESS && lin_flag != 0) {
+    char* name = KINGetLinReturnFlagName(lin_flag);  // malloc'd by KINSOL
+    r.message += fmt::format(" [last linear solve: {} ({})]", name != nullptr ? name : "?", lin_flag);
+    std::free(name);
+  }
+}
+
+}  // namespace
+
+NewtonResult newton_krylov(sun::Context& ctx, std::vector<double>& u, const NewtonProblem& problem,
+                           const NewtonOptions& options) {
+  AEROHOPF_CHECK(problem.residual && problem.jacobian_times, "newton_krylov: residual and jacobian_times are required");
+  AEROHOPF_CHECK(!u.empty(), "newton_krylov: empty unknown vector");
+  AEROHOPF_CHECK(options.u_scale.empty() || options.u_scale.size() == u.size(), "newton_krylov: u_scale has {} entries, need {}",
+                 options.u_scale.size(), u.size());
+  AEROHOPF_CHECK(options.f_scale.empty() || options.f_scale.size() == u.size(), "newton_krylov: f_scale has {} entries, need {}",
+                 options.f_scale.size(), u.size());
+  NewtonResult result;
+  Session s;
+  s.problem = &problem;
+  s.n = u.size();
+  s.result = &result;
+  s.uscale = options.u_scale.empty() ? std::vector<double>(s.n, 1.0) : options.u_scale;
+  s.fscale = options.f_scale.empty() ? std::vector<double>(s.n, 1.0) : options.f_scale;
+  s.z.resize(s.n);
+  const auto n = static_cast<sun::index>(s.n);
+  auto u_view = sun::make_view(ctx, u.data(), n);
+  auto us_view = sun::make_view(ctx, s.uscale.data(), n);
+  auto fs_view = sun::make_view(ctx, s.fscale.data(), n);
+  const bool precond = static_cast<bool>(problem.precondition);
+  std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LsDeleter> ls(make_krylov(u_view.get(), options, precond, ctx));
+  std::unique_ptr<void, KinDeleter> mem(KINCreate(ctx));  // freed before ls
+  if (!mem) fail("newton_krylov: KINCreate failed");
+  s.mem = mem.get();
+  check(KINSetErrHandlerFn(s.mem, err_handler, &s.kinsol_message), "KINSetErrHandlerFn");
+  check(KINInit(s.mem, sys_fn, u_view.get()), "KINInit");
+  check(KINSetUserData(s.mem, &s), "KINSetUserData");
+  check(KINSetLinearSolver(s.mem, ls.get(), nullptr), "KINSetLinearSolver");
+  check(KINSetJacTimesVecFn(s.mem, jtimes_fn), "KINSetJacTimesVecFn");
+  if (precond) check(KINSetPreconditioner(s.mem, psetup_fn, psolve_fn), "KINSetPreconditioner");
+  configure(s.mem, options);
+
+  result.flag = KINSol(s.mem, u_view.get(), options.line_search ? KIN_LINESEARCH : KIN_NONE, us_view.get(), fs_view.get());
+  result.flag_name = kinsol_flag_name(result.flag);
+  if (result.flag < 0 && s.guard.has_pending()) s.guard.rethrow_if_failed();
+  s.guard.clear();
+  summarise(s, u, options, result);
+  return result;
+}
+
+}  // namespace aerohopf::stability

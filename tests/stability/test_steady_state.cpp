@@ -1,0 +1,73 @@
+// solve_steady_state on the 1D Brusselator against the analytic equilibrium x = A, y = B/A:
+// Newton-Krylov with line search from a perturbed state, and with pseudo-transient
+// continuation first from a state far away; KINSOL's counters and history are consistent.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "aerohopf/stability/steady_state.hpp"
+#include "brusselator.hpp"
+
+namespace aerohopf::stability {
+namespace {
+
+using testing::Brusselator;
+using testing::BrusselatorConfig;
+
+double max_error(const std::vector<double>& w, const std::vector<double>& exact) {
+  double e = 0.0;
+  for (std::size_t i = 0; i < w.size(); ++i) e = std::max(e, std::abs(w[i] - exact[i]));
+  return e;
+}
+
+TEST(SteadyState, NewtonKrylovFindsTheAnalyticEquilibrium) {
+  BrusselatorConfig c;
+  c.n_interior = 40;
+  const Brusselator sys(c);
+  const std::vector<double> p{2.0, 4.5};  // below the Hopf point B* = 5.118
+  std::vector<double> w = sys.equilibrium(p);
+  for (std::size_t i = 0; i < w.size(); ++i) w[i] += 0.3 * std::sin(0.2 * static_cast<double>(i));
+  const auto r = solve_steady_state(sys, w, p);
+  ASSERT_TRUE(r.converged) << r.message;
+  std::cout << "Newton: " << r.newton.iterations << " steps, " << r.newton.linear_iterations << " GMRES, error "
+            << max_error(r.w, sys.equilibrium(p)) << "\n";
+  EXPECT_LT(max_error(r.w, sys.equilibrium(p)), 1e-10);
+  EXPECT_LE(r.newton.iterations, 10);
+  EXPECT_EQ(r.newton.flag_name.rfind("KIN_", 0), 0u);
+  EXPECT_EQ(r.newton.residual_history.size(), static_cast<std::size_t>(r.newton.iterations) + 1);
+  EXPECT_LE(r.newton.final_residual, 1e-10);
+}
+
+TEST(SteadyState, PseudoTransientThenNewtonFromFarAway) {
+  BrusselatorConfig c;
+  c.n_interior = 40;
+  c.assembled = false;  // dense LU of A - I/dt from Jacobian products
+  const Brusselator sys(c);
+  const std::vector<double> p{2.0, 4.5};
+  std::vector<double> w(sys.size(), 1.0);
+  SteadyStateOptions o;
+  o.pseudo_transient = true;
+  const auto r = solve_steady_state(sys, w, p, o);
+  ASSERT_TRUE(r.converged) << r.message;
+  std::cout << "PTC: " << r.ptc_steps << " steps, then Newton " << r.newton.iterations << " steps, error "
+            << max_error(r.w, sys.equilibrium(p)) << "\n";
+  EXPECT_GT(r.ptc_steps, 0);
+  EXPECT_LT(max_error(r.w, sys.equilibrium(p)), 1e-10);
+}
+
+TEST(SteadyState, FailureIsReportedNotThrown) {
+  BrusselatorConfig c;
+  c.n_interior = 10;
+  const Brusselator sys(c);
+  const std::vector<double> p{2.0, 4.5};
+  std::vector<double> w(sys.size(), 1.0);
+  SteadyStateOptions o;
+  o.newton.max_iters = 1;
+  const auto r = solve_steady_state(sys, w, p, o);
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.message.find("KIN_MAXITER_REACHED"), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace aerohopf::stability

@@ -1,0 +1,1 @@
+aerohopf_test(test_timedomain_response_analysis unit test_response_analysis.cpp)
