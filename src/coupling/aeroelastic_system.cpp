@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <nvector/nvector_manyvector.h>
+
 #include "aerohopf/core/error.hpp"
 
 namespace aerohopf::coupling {
@@ -49,10 +51,31 @@ Eigen::VectorXd AeroelasticSystem::generalized_forces(const double* w) const {
 }
 
 void AeroelasticSystem::rhs(const double* w, double mu, double* f) const {
-  set_structure_state(w + n_flow());
-  flow_.residual(w, f);
-  const Eigen::VectorXd Q = forces_.evaluate(flow::wall_faces(flow_, w));
-  model_.rhs(w + n_flow(), Q.data(), mu, f + n_flow());
+  rhs_parts(w, w + n_flow(), mu, f, f + n_flow());
+}
+
+void AeroelasticSystem::rhs_parts(const double* w_f, const double* s, double mu, double* f_f, double* f_s) const {
+  set_structure_state(s);
+  flow_.residual(w_f, f_f);
+  const Eigen::VectorXd Q = forces_.evaluate(flow::wall_faces(flow_, w_f));
+  model_.rhs(s, Q.data(), mu, f_s);
+}
+
+void AeroelasticSystem::rhs(N_Vector w, double mu, N_Vector f) const {
+  const bool many = N_VGetVectorID(w) == SUNDIALS_NVEC_MANYVECTOR;
+  const double* wf = sundials::part_data(w, 0);
+  const double* s = many ? sundials::part_data(w, 1) : wf + n_flow();
+  double* ff = sundials::part_data(f, 0);
+  double* fs = N_VGetVectorID(f) == SUNDIALS_NVEC_MANYVECTOR ? sundials::part_data(f, 1) : ff + n_flow();
+  AEROHOPF_CHECK(static_cast<std::size_t>(N_VGetLength(w)) == size() && N_VGetLength(f) == N_VGetLength(w),
+                 "aeroelastic rhs: vectors of length {} and {} for a state of {}", N_VGetLength(w), N_VGetLength(f),
+                 size());
+  rhs_parts(wf, s, mu, ff, fs);
+}
+
+sundials::ManyVectorView AeroelasticSystem::state_vector(sundials::Context& ctx, double* w) const {
+  return sundials::make_many_view(ctx, w,
+                                  {static_cast<sundials::index>(n_flow()), static_cast<sundials::index>(2 * n_modes())});
 }
 
 void AeroelasticSystem::jacobian_times(const double* w, double mu, const double* x, double* y) const {

@@ -1,3 +1,4 @@
 aerohopf_test(test_coupling_cvt unit test_cvt.cpp)
 aerohopf_test(test_coupling_mesh_motion verification test_mesh_motion.cpp)
 aerohopf_test(test_coupling_aeroelastic_system verification test_aeroelastic_system.cpp)
+aerohopf_test(test_coupling_pitch_plunge_system verification test_pitch_plunge_system.cpp)

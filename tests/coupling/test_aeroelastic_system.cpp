@@ -203,3 +203,25 @@ TEST(AeroelasticSystem, GeneralizedForcesEqualCvtVirtualWork) {
     EXPECT_GT(std::abs(Q[m]), 1e3 * tol);
   }
 }
+
+TEST(AeroelasticSystem, ManyVectorRightHandSideMatchesContiguous) {
+  // R(w) through N_Vectors: the ManyVector view of the state, and a clone whose flow and
+  // structure parts live in separate arrays (as SUNDIALS' integrators make them).
+  auto& f = fixture();
+  const auto& sys = *f.c.system;
+  aerohopf::sundials::Context ctx;
+  std::vector<double> w = f.w, r(sys.size()), ref(sys.size());
+  sys.rhs(w.data(), f.mu, ref.data());
+  auto wv = sys.state_vector(ctx, w.data());
+  auto rv = sys.state_vector(ctx, r.data());
+  sys.rhs(wv.get(), f.mu, rv.get());
+  EXPECT_EQ(r, ref);
+  aerohopf::sundials::NVectorPtr wc(N_VClone(wv.get())), rc(N_VClone(wv.get()));
+  N_VScale(1.0, wv.get(), wc.get());
+  sys.rhs(wc.get(), f.mu, rc.get());
+  const double* cf = aerohopf::sundials::part_data(rc.get(), 0);
+  const double* cs = aerohopf::sundials::part_data(rc.get(), 1);
+  EXPECT_NE(cs, cf + sys.n_flow());  // really separate storage
+  for (std::size_t i = 0; i < sys.n_flow(); ++i) ASSERT_EQ(cf[i], ref[i]);
+  for (int i = 0; i < 2 * sys.n_modes(); ++i) ASSERT_EQ(cs[i], ref[sys.n_flow() + static_cast<std::size_t>(i)]);
+}

@@ -12,6 +12,7 @@
 #include "aerohopf/flow/euler_system.hpp"
 #include "aerohopf/flow/jacobian.hpp"
 #include "aerohopf/structure/structural_model.hpp"
+#include "aerohopf/sundials/nvector.hpp"
 
 namespace aerohopf::coupling {
 
@@ -33,6 +34,13 @@ class AeroelasticSystem {
 
   /// f = R(w, mu) = [R_f(w_f; x(q), xdot(qdot)) ; qdot ; M^{-1} (mu Q(w) - C qdot - K q)].
   void rhs(const double* w, double mu, double* f) const;
+  /// The same on separate flow and structure arrays (w_f: n_flow(), s = [q, qdot]: 2n).
+  void rhs_parts(const double* w_f, const double* s, double mu, double* f_f, double* f_s) const;
+  /// The same on N_Vectors: a ManyVector [flow, structure] (see state_vector) or a serial
+  /// vector of size(); f of the same kind. For SUNDIALS right-hand-side callbacks.
+  void rhs(N_Vector w, double mu, N_Vector f) const;
+  /// A ManyVector [w_f, (q, qdot)] over the contiguous state array w (size()).
+  sundials::ManyVectorView state_vector(sundials::Context& ctx, double* w) const;
   /// The generalized forces Q(w) (moves the grid to w's q, qdot).
   Eigen::VectorXd generalized_forces(const double* w) const;
   /// Moves the flow grid to q = s[0..n), qdot = s[n..2n) unless it is there already.
