@@ -42,20 +42,21 @@ aerohopf_module(flow
           flow/jacobian.cpp flow/steady_solver.cpp flow/forces.cpp
   PUBLIC_DEPS aerohopf::grid aerohopf::linalg aerohopf::sundials)
 
-aerohopf_module(coupling
-  SOURCES coupling/cvt.cpp coupling/mesh_motion.cpp coupling/surface_modes.cpp coupling/generalized_forces.cpp
-          coupling/aeroelastic_system.cpp coupling/aeroelastic_builders.cpp
-  PUBLIC_DEPS aerohopf::core aerohopf::flow aerohopf::structure)
-
 # Generic stability core (issue 5): DynamicalSystem, eigen start, Hopf system, steady state.
 aerohopf_module(stability
   SOURCES stability/dynamical_system.cpp stability/shifted_lu.cpp stability/eigen_start.cpp stability/newton_krylov.cpp
-          stability/steady_state.cpp stability/hopf_operator.cpp stability/hopf_solver.cpp
+          stability/steady_state.cpp stability/hopf_operator.cpp stability/hopf_solver.cpp stability/hopf_bracket.cpp
   PUBLIC_DEPS aerohopf::linalg aerohopf::sundials)
 
+aerohopf_module(coupling
+  SOURCES coupling/cvt.cpp coupling/mesh_motion.cpp coupling/surface_modes.cpp coupling/generalized_forces.cpp
+          coupling/aeroelastic_system.cpp coupling/aeroelastic_builders.cpp coupling/aeroelastic_dynamics.cpp
+  PUBLIC_DEPS aerohopf::core aerohopf::flow aerohopf::structure aerohopf::stability)
+
 aerohopf_module(timedomain
-  SOURCES timedomain/response_analysis.cpp timedomain/matrix_pencil.cpp
-  PUBLIC_DEPS aerohopf::core)
+  SOURCES timedomain/response_analysis.cpp timedomain/matrix_pencil.cpp timedomain/transient.cpp
+          timedomain/transient_cvode.cpp timedomain/transient_ida.cpp
+  PUBLIC_DEPS aerohopf::core aerohopf::stability aerohopf::sundials)
 
 # Umbrella target for users: aerohopf::aerohopf links every module.
 add_library(aerohopf_all INTERFACE)

@@ -134,14 +134,12 @@ Eigen::MatrixXd AeroelasticSystem::flow_structure_block(const double* w) const {
   return A;
 }
 
-Eigen::SparseMatrix<double, Eigen::RowMajor> AeroelasticSystem::structure_flow_block(const double* w, double mu) const {
+Eigen::SparseMatrix<double, Eigen::RowMajor> AeroelasticSystem::force_flow_jacobian(const double* w) const {
   set_structure_state(w + n_flow());
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> dQ = forces_.flow_jacobian(flow_, w);
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> G = model_.force_jacobian(mu).sparseView();  // dR_s/dQ
-  return Eigen::SparseMatrix<double, Eigen::RowMajor>(G * dQ);
+  return forces_.flow_jacobian(flow_, w);
 }
 
-Eigen::MatrixXd AeroelasticSystem::structure_block(const double* w, double mu) const {
+Eigen::MatrixXd AeroelasticSystem::force_structure_jacobian(const double* w) const {
   const int n = n_modes(), n2 = 2 * n;
   const std::size_t nf = n_flow();
   std::vector<double> s(w + nf, w + nf + n2);
@@ -158,7 +156,16 @@ Eigen::MatrixXd AeroelasticSystem::structure_block(const double* w, double mu) c
     dQ.col(c) = (qp - qm) / (2.0 * h);
   }
   set_structure_state(s.data());
-  return model_.state_jacobian() + model_.force_jacobian(mu) * dQ;
+  return dQ;
+}
+
+Eigen::SparseMatrix<double, Eigen::RowMajor> AeroelasticSystem::structure_flow_block(const double* w, double mu) const {
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> G = model_.force_jacobian(mu).sparseView();  // dR_s/dQ
+  return Eigen::SparseMatrix<double, Eigen::RowMajor>(G * force_flow_jacobian(w));
+}
+
+Eigen::MatrixXd AeroelasticSystem::structure_block(const double* w, double mu) const {
+  return model_.state_jacobian() + model_.force_jacobian(mu) * force_structure_jacobian(w);
 }
 
 }  // namespace aerohopf::coupling

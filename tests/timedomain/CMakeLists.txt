@@ -1,1 +1,2 @@
 aerohopf_test(test_timedomain_response_analysis unit test_response_analysis.cpp)
+aerohopf_test(test_timedomain_transient verification test_transient.cpp)

@@ -64,6 +64,11 @@ class AeroelasticSystem {
   /// the force derivatives (normal rotation, wall speed) by central differences at fixed w_f.
   Eigen::MatrixXd structure_block(const double* w, double mu) const;
 
+  /// dQ/dw_f (n x n_flow, analytic) and dQ/d(q, qdot) (n x 2n, central differences at fixed
+  /// w_f): the force derivatives the two structural blocks are made of.
+  Eigen::SparseMatrix<double, Eigen::RowMajor> force_flow_jacobian(const double* w) const;
+  Eigen::MatrixXd force_structure_jacobian(const double* w) const;
+
   /// Step of the central differences in q and qdot of mode m: 1e-6 grid units of largest
   /// surface displacement.
   double structure_step(int m) const;

@@ -1,0 +1,289 @@
+// Shifted solves of the coupled aeroelastic Jacobian: float block ILU of the shifted first-order
+// flow Jacobian (real or complex shift), the exact structural Schur complement, and GMRES on the
+// exact product for the Exact level.
+#include "aerohopf/coupling/aeroelastic_dynamics.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "aerohopf/core/error.hpp"
+#include "aerohopf/linalg/block_ilu.hpp"
+#include "aerohopf/sundials/krylov.hpp"
+
+namespace aerohopf::coupling {
+
+namespace {
+
+constexpr int kNv = flow::kNumVars;
+using Complex = std::complex<double>;
+
+/// (A_ff - sigma I)^{-1} approximately, on complex vectors as (re, im) arrays.
+class FlowShiftedIlu {
+ public:
+  FlowShiftedIlu(const flow::BlockMatrix& A, Complex sigma) : complex_(sigma.imag() != 0.0) {
+    if (!complex_) {
+      auto P = linalg::BlockSparseMatrix<kNv, float>::same_pattern(A);
+      for (int idx = 0; idx < A.nnz_blocks(); ++idx) P.block_at(idx) = A.block_at(idx).cast<float>();
+      P.add_to_diagonal(std::vector<double>(static_cast<std::size_t>(A.block_rows()), -sigma.real()));
+      real_.factor(std::move(P));
+      return;
+    }
+    // Real form of A - (a + ib) I per cell: [[A - a, b], [-b, A - a]] on (re, im).
+    std::vector<std::vector<int>> cols(static_cast<std::size_t>(A.block_rows()));
+    for (int r = 0; r < A.block_rows(); ++r)
+      cols[static_cast<std::size_t>(r)].assign(A.col_idx().begin() + A.row_ptr()[r], A.col_idx().begin() + A.row_ptr()[r + 1]);
+    linalg::BlockSparseMatrix<2 * kNv, float> P(cols);
+    for (int idx = 0; idx < A.nnz_blocks(); ++idx) {
+      auto& b = P.block_at(idx);
+      const Eigen::Matrix<float, kNv, kNv> a = A.block_at(idx).cast<float>();
+      b.template topLeftCorner<kNv, kNv>() = a;
+      b.template bottomRightCorner<kNv, kNv>() = a;
+    }
+    for (int r = 0; r < A.block_rows(); ++r) {
+      auto& d = P.block_at(P.diagonal_index(r));
+      for (int v = 0; v < kNv; ++v) {
+        d(v, v) -= static_cast<float>(sigma.real());
+        d(kNv + v, kNv + v) -= static_cast<float>(sigma.real());
+        d(v, kNv + v) += static_cast<float>(sigma.imag());
+        d(kNv + v, v) -= static_cast<float>(sigma.imag());
+      }
+    }
+    complex_ilu_.factor(std::move(P));
+    work_.resize(2 * static_cast<std::size_t>(A.rows()));
+  }
+
+  void solve(const double* r_re, const double* r_im, double* z_re, double* z_im) const {
+    const std::size_t n = work_.size() / 2;
+    if (!complex_) {
+      real_.solve(r_re, z_re);
+      if (r_im) real_.solve(r_im, z_im);
+      else std::fill(z_im, z_im + n_real(), 0.0);
+      return;
+    }
+    for (std::size_t c = 0; c < n / kNv; ++c)
+      for (int v = 0; v < kNv; ++v) {
+        work_[2 * kNv * c + v] = r_re[kNv * c + v];
+        work_[2 * kNv * c + kNv + v] = r_im ? r_im[kNv * c + v] : 0.0;
+      }
+    complex_ilu_.solve(work_.data(), work_.data());
+    for (std::size_t c = 0; c < n / kNv; ++c)
+      for (int v = 0; v < kNv; ++v) {
+        z_re[kNv * c + v] = work_[2 * kNv * c + v];
+        z_im[kNv * c + v] = work_[2 * kNv * c + kNv + v];
+      }
+  }
+
+ private:
+  std::size_t n_real() const { return static_cast<std::size_t>(kNv) * static_cast<std::size_t>(real_.block_rows()); }
+  bool complex_;
+  linalg::BlockIlu0<kNv, float> real_;
+  linalg::BlockIlu0<2 * kNv, float> complex_ilu_;
+  mutable std::vector<double> work_;
+};
+
+/// Block LU of [A_ff - sigma, A_fs; A_sf, A_ss - sigma] with the flow block approximated.
+class CoupledBlockPreconditioner : public stability::ShiftedSolver {
+ public:
+  CoupledBlockPreconditioner(const AeroelasticSystem& sys, const double* w, double mu, Complex sigma)
+      : nf_(sys.n_flow()), ns_(2 * sys.n_modes()) {
+    {
+      flow::BlockMatrix A(flow::jacobian_pattern(sys.flow(), 1));
+      sys.flow_jacobian(w, 1, A);
+      flow_ = std::make_unique<FlowShiftedIlu>(A, sigma);
+    }
+    const Eigen::MatrixXd Afs = sys.flow_structure_block(w);
+    asf_ = sys.structure_flow_block(w, mu);
+    // Y = (A_ff - sigma)^{-1} A_fs, column by column.
+    yre_.resize(static_cast<Eigen::Index>(nf_), ns_);
+    yim_.resize(static_cast<Eigen::Index>(nf_), ns_);
+    for (int c = 0; c < ns_; ++c) flow_->solve(Afs.col(c).data(), nullptr, yre_.col(c).data(), yim_.col(c).data());
+    // S = (A_ss - sigma) - A_sf Y.
+    Eigen::MatrixXcd S = sys.structure_block(w, mu).cast<Complex>();
+    S.diagonal().array() -= sigma;
+    S -= (asf_ * yre_).cast<Complex>() + Complex(0.0, 1.0) * (asf_ * yim_).cast<Complex>();
+    schur_ = Eigen::PartialPivLU<Eigen::MatrixXcd>(S);
+    AEROHOPF_CHECK(std::isfinite(std::abs(schur_.determinant())) && std::abs(schur_.determinant()) > 0.0,
+                   "coupled preconditioner: the structural Schur complement is singular at sigma = {} + {}i",
+                   sigma.real(), sigma.imag());
+    zr_.resize(static_cast<Eigen::Index>(nf_));
+    zi_.resize(static_cast<Eigen::Index>(nf_));
+  }
+
+  void solve(const double* r_re, const double* r_im, double* z_re, double* z_im) override {
+    flow_->solve(r_re, r_im, zr_.data(), zi_.data());
+    const auto ns = static_cast<Eigen::Index>(ns_);
+    const auto nf = static_cast<Eigen::Index>(nf_);
+    Eigen::VectorXcd t(ns);
+    for (Eigen::Index i = 0; i < ns; ++i) t[i] = Complex(r_re[nf + i], r_im[nf + i]);
+    t -= (asf_ * zr_).cast<Complex>() + Complex(0.0, 1.0) * (asf_ * zi_).cast<Complex>();
+    const Eigen::VectorXcd zs = schur_.solve(t);
+    const Eigen::VectorXd zs_re = zs.real(), zs_im = zs.imag();
+    // z_f = z_f' - Y z_s (complex product)
+    Eigen::Map<Eigen::VectorXd>(z_re, nf) = zr_ - (yre_ * zs_re - yim_ * zs_im);
+    Eigen::Map<Eigen::VectorXd>(z_im, nf) = zi_ - (yre_ * zs_im + yim_ * zs_re);
+    for (Eigen::Index i = 0; i < ns; ++i) {
+      z_re[nf + i] = zs_re[i];
+      z_im[nf + i] = zs_im[i];
+    }
+  }
+
+ private:
+  std::size_t nf_;
+  int ns_;
+  std::unique_ptr<FlowShiftedIlu> flow_;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> asf_;
+  Eigen::MatrixXd yre_, yim_;
+  Eigen::PartialPivLU<Eigen::MatrixXcd> schur_;
+  Eigen::VectorXd zr_, zi_;
+};
+
+/// (A - sigma I)^{-1} to a tight tolerance: GMRES on the real 2N form with the exact coupled
+/// product, right-preconditioned by the block preconditioner.
+class ExactShiftedSolver : public stability::ShiftedSolver {
+ public:
+  ExactShiftedSolver(const AeroelasticDynamics& dyn, const double* w, double mu, Complex sigma, ShiftedSolveOptions o)
+      : dyn_(dyn), sys_(dyn.system()), w_(w, w + sys_.size()), mu_(mu), sigma_(sigma),
+        pre_(coupled_block_preconditioner(sys_, w, mu, sigma)), ko_{} {
+    ko_.restart = o.restart;
+    ko_.max_iters = o.max_iters;
+    ko_.rel_tol = o.rel_tol;
+  }
+
+  void solve(const double* r_re, const double* r_im, double* z_re, double* z_im) override {
+    const std::size_t n = sys_.size();
+    sundials::KrylovSolver gmres(ctx_, static_cast<sundials::index>(2 * n), ko_);
+    std::vector<double> b(2 * n), x(2 * n, 0.0), ax(n);
+    std::copy(r_re, r_re + n, b.begin());
+    std::copy(r_im, r_im + n, b.begin() + static_cast<std::ptrdiff_t>(n));
+    const auto apply = [&](const double* in, double* out) {
+      // (A - a) x_re + b x_im ; (A - a) x_im - b x_re
+      const double a = sigma_.real(), bi = sigma_.imag();
+      dyn_.jacobian_times(w_.data(), {mu_}, in, out);
+      dyn_.jacobian_times(w_.data(), {mu_}, in + n, out + n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double xr = in[i], xi = in[n + i];
+        out[i] += -a * xr + bi * xi;
+        out[n + i] += -a * xi - bi * xr;
+      }
+    };
+    const auto precond = [&](const double* in, double* out) { pre_->solve(in, in + n, out, out + n); };
+    // A strong but far-from-exact preconditioner (||M^-1|| large) lets round-off separate GMRES's
+    // residual estimate from the true residual; restarting from the current x (the true
+    // residual) refines it.
+    sundials::KrylovResult kr = gmres.solve(apply, precond, b.data(), x.data());
+    for (int refine = 0; refine < 4 && !kr.converged; ++refine) {
+      const double before = kr.final_residual;
+      kr = gmres.solve(apply, precond, b.data(), x.data());
+      if (!(kr.final_residual < 0.5 * before)) break;
+    }
+    if (!kr.converged)
+      fail("exact shifted solve (A - ({:.6g} + {:.6g}i) I) z = r: GMRES({}) reached {:.2e} of {:.0e} relative in {} "
+           "iterations: {}",
+           sigma_.real(), sigma_.imag(), ko_.restart, kr.final_residual / std::max(kr.initial_residual, 1e-300),
+           ko_.rel_tol, kr.iterations, kr.message);
+    std::copy(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n), z_re);
+    std::copy(x.begin() + static_cast<std::ptrdiff_t>(n), x.end(), z_im);
+  }
+
+ private:
+  const AeroelasticDynamics& dyn_;
+  const AeroelasticSystem& sys_;
+  std::vector<double> w_;
+  double mu_;
+  Complex sigma_;
+  std::unique_ptr<stability::ShiftedSolver> pre_;
+  sundials::KrylovOptions ko_;
+  sundials::Context ctx_;
+};
+
+}  // namespace
+
+std::unique_ptr<stability::ShiftedSolver> coupled_block_preconditioner(const AeroelasticSystem& sys, const double* w,
+                                                                       double mu, Complex sigma) {
+  return std::make_unique<CoupledBlockPreconditioner>(sys, w, mu, sigma);
+}
+
+const AeroelasticDynamics::Assembled& AeroelasticDynamics::assembled(const double* w) const {
+  const std::size_t n = sys_.size();
+  if (cache_ && std::equal(w, w + n, cache_->w.begin())) return *cache_;
+  auto c = std::make_unique<Assembled>();
+  c->w.assign(w, w + n);
+  c->J2 = flow::BlockMatrix(flow::jacobian_pattern(sys_.flow(), 2));
+  sys_.flow_jacobian(w, 2, c->J2);
+  c->Afs = sys_.flow_structure_block(w);
+  c->dQdw = sys_.force_flow_jacobian(w);
+  c->dQds = sys_.force_structure_jacobian(w);
+  cache_ = std::move(c);
+  return *cache_;
+}
+
+void AeroelasticDynamics::jacobian_times(const double* w, const std::vector<double>& p, const double* x,
+                                         double* y) const {
+  if (opts_.product == CoupledProduct::MatrixFree) {
+    sys_.jacobian_times(w, p[0], x, y);
+    return;
+  }
+  const Assembled& a = assembled(w);
+  const auto nf = static_cast<Eigen::Index>(sys_.n_flow());
+  const auto ns = static_cast<Eigen::Index>(2 * sys_.n_modes());
+  // y_f = A_ff x_f + A_fs x_s;  y_s = dR_s/ds x_s + dR_s/dQ (dQ/dw_f x_f + dQ/ds x_s)
+  a.J2.multiply(x, y);
+  const Eigen::Map<const Eigen::VectorXd> xf(x, nf), xs(x + nf, ns);
+  Eigen::Map<Eigen::VectorXd>(y, nf) += a.Afs * xs;
+  const Eigen::VectorXd dQ = a.dQdw * xf + a.dQds * xs;
+  Eigen::Map<Eigen::VectorXd>(y + nf, ns) =
+      sys_.model().state_jacobian() * xs + sys_.model().force_jacobian(p[0]) * dQ;
+}
+
+bool AeroelasticDynamics::sparse_jacobian(const double* w, const std::vector<double>& p,
+                                          stability::JacobianLevel level, Eigen::SparseMatrix<double>& A) const {
+  const Assembled& a = assembled(w);
+  flow::BlockMatrix A1;
+  if (level == stability::JacobianLevel::Approximate) {
+    A1 = flow::BlockMatrix(flow::jacobian_pattern(sys_.flow(), 1));
+    sys_.flow_jacobian(w, 1, A1);
+  }
+  const flow::BlockMatrix& Aff = level == stability::JacobianLevel::Exact ? a.J2 : A1;
+  const auto nf = static_cast<Eigen::Index>(sys_.n_flow());
+  const auto ns = static_cast<Eigen::Index>(2 * sys_.n_modes());
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(static_cast<std::size_t>(Aff.nnz_blocks()) * 25 + static_cast<std::size_t>(nf * ns) / 4);
+  const Eigen::SparseMatrix<double> ff = Aff.to_sparse();
+  for (Eigen::Index c = 0; c < ff.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(ff, c); it; ++it) t.emplace_back(it.row(), it.col(), it.value());
+  for (Eigen::Index c = 0; c < ns; ++c)
+    for (Eigen::Index r = 0; r < nf; ++r)
+      if (a.Afs(r, c) != 0.0) t.emplace_back(r, nf + c, a.Afs(r, c));
+  // Structural rows: dR_s/ds + dR_s/dQ dQ/ds, and dR_s/dQ dQ/dw_f.
+  const Eigen::MatrixXd G = sys_.model().force_jacobian(p[0]);
+  const Eigen::MatrixXd Ass = sys_.model().state_jacobian() + G * a.dQds;
+  for (Eigen::Index r = 0; r < ns; ++r)
+    for (Eigen::Index c = 0; c < ns; ++c)
+      if (Ass(r, c) != 0.0) t.emplace_back(nf + r, nf + c, Ass(r, c));
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> Gs = G.sparseView();
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> Asf = Gs * a.dQdw;
+  for (Eigen::Index r = 0; r < Asf.outerSize(); ++r)
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(Asf, r); it; ++it)
+      t.emplace_back(nf + it.row(), it.col(), it.value());
+  A.resize(nf + ns, nf + ns);
+  A.setFromTriplets(t.begin(), t.end());
+  return true;
+}
+
+void AeroelasticDynamics::param_derivative(const double* w, const std::vector<double>&, std::size_t k,
+                                           double* df) const {
+  AEROHOPF_CHECK(k == 0, "the aeroelastic system has one parameter (mu), asked for parameter {}", k);
+  const std::vector<double> d = sys_.mu_derivative(w);
+  std::copy(d.begin(), d.end(), df);
+}
+
+std::unique_ptr<stability::ShiftedSolver> AeroelasticDynamics::shifted_solver(const double* w,
+                                                                              const std::vector<double>& p,
+                                                                              Complex sigma,
+                                                                              stability::JacobianLevel level) const {
+  if (level == stability::JacobianLevel::Approximate) return coupled_block_preconditioner(sys_, w, p[0], sigma);
+  if (size() <= opts_.direct_limit) return stability::DynamicalSystem::shifted_solver(w, p, sigma, level);
+  return std::make_unique<ExactShiftedSolver>(*this, w, p[0], sigma, opts_);
+}
+
+}  // namespace aerohopf::coupling
