@@ -18,6 +18,13 @@ foreach(lib klu amd colamd btf suitesparseconfig)
   list(APPEND AEROHOPF_KLU_LIBRARIES ${AEROHOPF_SUITESPARSE_${lib}})
 endforeach()
 
+# UMFPACK for the complex sparse LU of shifted Jacobians (stability), found the same way.
+set(AEROHOPF_UMFPACK_LIBRARIES "")
+foreach(lib umfpack amd suitesparseconfig)
+  find_library(AEROHOPF_SUITESPARSE_U_${lib} ${lib} REQUIRED)
+  list(APPEND AEROHOPF_UMFPACK_LIBRARIES ${AEROHOPF_SUITESPARSE_U_${lib}})
+endforeach()
+
 aerohopf_module(linalg
   SOURCES linalg/block_sparse.cpp linalg/block_ilu.cpp linalg/sparse_lu.cpp
   PUBLIC_DEPS aerohopf::core
@@ -46,7 +53,9 @@ aerohopf_module(flow
 aerohopf_module(stability
   SOURCES stability/dynamical_system.cpp stability/shifted_lu.cpp stability/eigen_start.cpp stability/newton_krylov.cpp
           stability/steady_state.cpp stability/hopf_operator.cpp stability/hopf_solver.cpp stability/hopf_bracket.cpp
-  PUBLIC_DEPS aerohopf::linalg aerohopf::sundials)
+  PUBLIC_DEPS aerohopf::linalg aerohopf::sundials
+  PRIVATE_DEPS ${AEROHOPF_UMFPACK_LIBRARIES})
+target_include_directories(aerohopf_stability PRIVATE ${AEROHOPF_KLU_INCLUDE_DIR})
 
 aerohopf_module(coupling
   SOURCES coupling/cvt.cpp coupling/mesh_motion.cpp coupling/surface_modes.cpp coupling/generalized_forces.cpp

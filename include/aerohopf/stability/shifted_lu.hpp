@@ -1,6 +1,6 @@
 #pragma once
 // The default shifted solvers behind DynamicalSystem::shifted_solver(): exact complex LU
-// factorisations of A - sigma I, sparse (Eigen::SparseLU, no extra dependency) or dense.
+// factorisations of A - sigma I, sparse (UMFPACK) or dense.
 // Both refuse an exactly singular shift with an aerohopf::Error instead of dividing by zero.
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
@@ -11,7 +11,7 @@
 
 namespace aerohopf::stability {
 
-/// Complex sparse LU (COLAMD ordering) of A - sigma I.
+/// Complex sparse LU (UMFPACK) of A - sigma I.
 class SparseShiftedLu final : public ShiftedSolver {
  public:
   /// Factors A - sigma I; throws aerohopf::Error if A is not square or the factorisation fails.
