@@ -1,6 +1,8 @@
 // Parameter sweep of the critical eigenvalue and the Hopf guess from its first crossing.
 #include "aerohopf/stability/hopf_bracket.hpp"
 
+#include <cmath>
+
 #include "aerohopf/core/error.hpp"
 
 namespace aerohopf::stability {
@@ -26,8 +28,17 @@ HopfBracket bracket_hopf(const DynamicalSystem& sys, const std::vector<double>& 
                                 mus[i], cp.message);
       return out;
     }
-    if (i > 0 && out.sweep[i - 1].critical.real() < 0.0 && pt.critical.real() >= 0.0) {
+    // A sign change either way is a Hopf point (losing stability, or regaining it).
+    if (i > 0 && (out.sweep[i - 1].critical.real() < 0.0) != (pt.critical.real() < 0.0)) {
       const SweepPoint& a = out.sweep[i - 1];
+      // Different branches on the two sides (the critical pair switched) is not a crossing.
+      if (std::abs(pt.critical.imag() - a.critical.imag()) > 0.25 * std::abs(a.critical.imag())) {
+        out.message = fmt::format("the critical eigenvalue changes branch between mu = {:.6g} ({:.4g}{:+.4g}i) and "
+                                  "mu = {:.6g} ({:.4g}{:+.4g}i): refine the sweep there",
+                                  a.mu, a.critical.real(), a.critical.imag(), pt.mu, pt.critical.real(),
+                                  pt.critical.imag());
+        return out;
+      }
       const double t = -a.critical.real() / (pt.critical.real() - a.critical.real());
       const double mu = a.mu + t * (pt.mu - a.mu);
       out.guess = make_hopf_guess(t < 0.5 ? previous_pair : cp.critical, w0, mu);

@@ -4,6 +4,7 @@ aerohopf_test(test_stability_hopf verification test_hopf.cpp)
 aerohopf_test(test_stability_hopf_failures unit test_hopf_failures.cpp)
 aerohopf_test(test_stability_steady_state verification test_steady_state.cpp)
 aerohopf_test(test_stability_typical_section verification test_typical_section.cpp)
+aerohopf_test(test_stability_hopf_bracket verification test_hopf_bracket.cpp)
 
 # The user-facing example, built against an installed aerohopf (as tests/install does).
 add_test(NAME example.brusselator

@@ -25,9 +25,8 @@ struct HopfBracket {
   std::string message;
 };
 
-/// Evaluates the critical pair of A(w0, p with p[k_mu] = mu) for mu in `mus` (increasing; the
-/// sweep stops at the first sign change of Re lambda from negative to positive), with the
-/// shifts i omega_k. `progress` (may be empty) is called after each mu.
+/// Evaluates the critical pair of A(w0, p with p[k_mu] = mu) for mu in `mus` (in order; the
+/// sweep stops at the first sign change of Re lambda, either way), with the shifts i omega_k. `progress` (may be empty) is called after each mu.
 HopfBracket bracket_hopf(const DynamicalSystem& sys, const std::vector<double>& w0, std::vector<double> p,
                          std::size_t k_mu, const std::vector<double>& mus, const std::vector<double>& omegas,
                          const EigenOptions& eig, const std::function<void(const SweepPoint&)>& progress = {});
