@@ -84,7 +84,8 @@ class FlowShiftedIlu {
 /// Block LU of [A_ff - sigma, A_fs; A_sf, A_ss - sigma] with the flow block approximated.
 class CoupledBlockPreconditioner : public stability::ShiftedSolver {
  public:
-  CoupledBlockPreconditioner(const AeroelasticSystem& sys, const double* w, double mu, Complex sigma)
+  CoupledBlockPreconditioner(const AeroelasticSystem& sys, const double* w, double mu, Complex sigma,
+                             const Eigen::MatrixXd& Js)
       : nf_(sys.n_flow()), ns_(2 * sys.n_modes()) {
     {
       flow::BlockMatrix A(flow::jacobian_pattern(sys.flow(), 1));
@@ -98,7 +99,7 @@ class CoupledBlockPreconditioner : public stability::ShiftedSolver {
     yim_.resize(static_cast<Eigen::Index>(nf_), ns_);
     for (int c = 0; c < ns_; ++c) flow_->solve(Afs.col(c).data(), nullptr, yre_.col(c).data(), yim_.col(c).data());
     // S = (A_ss - sigma) - A_sf Y.
-    Eigen::MatrixXcd S = sys.structure_block(w, mu).cast<Complex>();
+    Eigen::MatrixXcd S = (Js + sys.model().force_jacobian(mu) * sys.force_structure_jacobian(w)).cast<Complex>();
     S.diagonal().array() -= sigma;
     S -= (asf_ * yre_).cast<Complex>() + Complex(0.0, 1.0) * (asf_ * yim_).cast<Complex>();
     schur_ = Eigen::PartialPivLU<Eigen::MatrixXcd>(S);
@@ -141,9 +142,12 @@ class CoupledBlockPreconditioner : public stability::ShiftedSolver {
 /// product, right-preconditioned by the block preconditioner.
 class ExactShiftedSolver : public stability::ShiftedSolver {
  public:
-  ExactShiftedSolver(const AeroelasticDynamics& dyn, const double* w, double mu, Complex sigma, ShiftedSolveOptions o)
-      : dyn_(dyn), sys_(dyn.system()), w_(w, w + sys_.size()), mu_(mu), sigma_(sigma),
-        pre_(coupled_block_preconditioner(sys_, w, mu, sigma)), ko_{} {
+  ExactShiftedSolver(const AeroelasticDynamics& dyn, const double* w, const std::vector<double>& p, Complex sigma,
+                     ShiftedSolveOptions o)
+      : dyn_(dyn), sys_(dyn.system()), w_(w, w + sys_.size()), p_(p), sigma_(sigma),
+        pre_(coupled_block_preconditioner(sys_, w, p[0], sigma,
+                                          dyn.structure_state_jacobian(AeroelasticDynamics::speed_ratio(p)))),
+        ko_{} {
     ko_.restart = o.restart;
     ko_.max_iters = o.max_iters;
     ko_.rel_tol = o.rel_tol;
@@ -158,8 +162,8 @@ class ExactShiftedSolver : public stability::ShiftedSolver {
     const auto apply = [&](const double* in, double* out) {
       // (A - a) x_re + b x_im ; (A - a) x_im - b x_re
       const double a = sigma_.real(), bi = sigma_.imag();
-      dyn_.jacobian_times(w_.data(), {mu_}, in, out);
-      dyn_.jacobian_times(w_.data(), {mu_}, in + n, out + n);
+      dyn_.jacobian_times(w_.data(), p_, in, out);
+      dyn_.jacobian_times(w_.data(), p_, in + n, out + n);
       for (std::size_t i = 0; i < n; ++i) {
         const double xr = in[i], xi = in[n + i];
         out[i] += -a * xr + bi * xi;
@@ -189,7 +193,7 @@ class ExactShiftedSolver : public stability::ShiftedSolver {
   const AeroelasticDynamics& dyn_;
   const AeroelasticSystem& sys_;
   std::vector<double> w_;
-  double mu_;
+  std::vector<double> p_;
   Complex sigma_;
   std::unique_ptr<stability::ShiftedSolver> pre_;
   sundials::KrylovOptions ko_;
@@ -199,8 +203,28 @@ class ExactShiftedSolver : public stability::ShiftedSolver {
 }  // namespace
 
 std::unique_ptr<stability::ShiftedSolver> coupled_block_preconditioner(const AeroelasticSystem& sys, const double* w,
-                                                                       double mu, Complex sigma) {
-  return std::make_unique<CoupledBlockPreconditioner>(sys, w, mu, sigma);
+                                                                       double mu, Complex sigma, const Eigen::MatrixXd& Js) {
+  return std::make_unique<CoupledBlockPreconditioner>(sys, w, mu, sigma, Js);
+}
+
+Eigen::MatrixXd AeroelasticDynamics::structure_state_jacobian(double r) const {
+  AEROHOPF_CHECK(r > 0.0, "the speed ratio must be positive, got {}", r);
+  Eigen::MatrixXd J = sys_.model().state_jacobian();
+  const int n = sys_.n_modes();
+  J.bottomLeftCorner(n, n) /= r * r;
+  J.bottomRightCorner(n, n) /= r;
+  return J;
+}
+
+void AeroelasticDynamics::rhs(const double* w, const std::vector<double>& p, double* f) const {
+  sys_.rhs(w, p[0], f);
+  const double r = speed_ratio(p);
+  if (r == 1.0) return;
+  // The structural rows with K / r^2 and C / r: add (J_s(r) - J_s(1)) s.
+  const auto ns = static_cast<Eigen::Index>(2 * sys_.n_modes());
+  const Eigen::Map<const Eigen::VectorXd> s(w + sys_.n_flow(), ns);
+  Eigen::Map<Eigen::VectorXd>(f + sys_.n_flow(), ns) +=
+      (structure_state_jacobian(r) - sys_.model().state_jacobian()) * s;
 }
 
 const AeroelasticDynamics::Assembled& AeroelasticDynamics::assembled(const double* w) const {
@@ -221,6 +245,13 @@ void AeroelasticDynamics::jacobian_times(const double* w, const std::vector<doub
                                          double* y) const {
   if (opts_.product == CoupledProduct::MatrixFree) {
     sys_.jacobian_times(w, p[0], x, y);
+    const double r = speed_ratio(p);
+    if (r != 1.0) {
+      const auto ns = static_cast<Eigen::Index>(2 * sys_.n_modes());
+      Eigen::Map<Eigen::VectorXd>(y + sys_.n_flow(), ns) +=
+          (structure_state_jacobian(r) - sys_.model().state_jacobian()) *
+          Eigen::Map<const Eigen::VectorXd>(x + sys_.n_flow(), ns);
+    }
     return;
   }
   const Assembled& a = assembled(w);
@@ -232,7 +263,7 @@ void AeroelasticDynamics::jacobian_times(const double* w, const std::vector<doub
   Eigen::Map<Eigen::VectorXd>(y, nf) += a.Afs * xs;
   const Eigen::VectorXd dQ = a.dQdw * xf + a.dQds * xs;
   Eigen::Map<Eigen::VectorXd>(y + nf, ns) =
-      sys_.model().state_jacobian() * xs + sys_.model().force_jacobian(p[0]) * dQ;
+      structure_state_jacobian(speed_ratio(p)) * xs + sys_.model().force_jacobian(p[0]) * dQ;
 }
 
 bool AeroelasticDynamics::sparse_jacobian(const double* w, const std::vector<double>& p,
@@ -256,7 +287,7 @@ bool AeroelasticDynamics::sparse_jacobian(const double* w, const std::vector<dou
       if (a.Afs(r, c) != 0.0) t.emplace_back(r, nf + c, a.Afs(r, c));
   // Structural rows: dR_s/ds + dR_s/dQ dQ/ds, and dR_s/dQ dQ/dw_f.
   const Eigen::MatrixXd G = sys_.model().force_jacobian(p[0]);
-  const Eigen::MatrixXd Ass = sys_.model().state_jacobian() + G * a.dQds;
+  const Eigen::MatrixXd Ass = structure_state_jacobian(speed_ratio(p)) + G * a.dQds;
   for (Eigen::Index r = 0; r < ns; ++r)
     for (Eigen::Index c = 0; c < ns; ++c)
       if (Ass(r, c) != 0.0) t.emplace_back(nf + r, nf + c, Ass(r, c));
@@ -270,20 +301,32 @@ bool AeroelasticDynamics::sparse_jacobian(const double* w, const std::vector<dou
   return true;
 }
 
-void AeroelasticDynamics::param_derivative(const double* w, const std::vector<double>&, std::size_t k,
+void AeroelasticDynamics::param_derivative(const double* w, const std::vector<double>& p, std::size_t k,
                                            double* df) const {
-  AEROHOPF_CHECK(k == 0, "the aeroelastic system has one parameter (mu), asked for parameter {}", k);
-  const std::vector<double> d = sys_.mu_derivative(w);
-  std::copy(d.begin(), d.end(), df);
+  AEROHOPF_CHECK(k <= 1, "the aeroelastic system has two parameters (mu, speed_ratio), asked for parameter {}", k);
+  if (k == 0) {
+    const std::vector<double> d = sys_.mu_derivative(w);
+    std::copy(d.begin(), d.end(), df);
+    return;
+  }
+  // d/dr of [-M^{-1} K / r^2, -M^{-1} C / r] s = [2 M^{-1} K / r^3, M^{-1} C / r^2] s, with sign
+  const double r = speed_ratio(p);
+  const int n = sys_.n_modes();
+  const Eigen::MatrixXd J = sys_.model().state_jacobian();
+  std::fill(df, df + size(), 0.0);
+  const Eigen::Map<const Eigen::VectorXd> q(w + sys_.n_flow(), n), qd(w + sys_.n_flow() + n, n);
+  Eigen::Map<Eigen::VectorXd>(df + sys_.n_flow() + n, n) =
+      J.bottomLeftCorner(n, n) * q * (-2.0 / (r * r * r)) + J.bottomRightCorner(n, n) * qd * (-1.0 / (r * r));
 }
 
 std::unique_ptr<stability::ShiftedSolver> AeroelasticDynamics::shifted_solver(const double* w,
                                                                               const std::vector<double>& p,
                                                                               Complex sigma,
                                                                               stability::JacobianLevel level) const {
-  if (level == stability::JacobianLevel::Approximate) return coupled_block_preconditioner(sys_, w, p[0], sigma);
+  if (level == stability::JacobianLevel::Approximate)
+    return coupled_block_preconditioner(sys_, w, p[0], sigma, structure_state_jacobian(speed_ratio(p)));
   if (size() <= opts_.direct_limit) return stability::DynamicalSystem::shifted_solver(w, p, sigma, level);
-  return std::make_unique<ExactShiftedSolver>(*this, w, p[0], sigma, opts_);
+  return std::make_unique<ExactShiftedSolver>(*this, w, p, sigma, opts_);
 }
 
 }  // namespace aerohopf::coupling

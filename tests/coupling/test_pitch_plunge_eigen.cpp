@@ -39,8 +39,8 @@ TEST(PitchPlungeEigen, DirectAndPreconditionedGmresShiftedSolvesAgree) {
   coupling::ShiftedSolveOptions it;
   it.direct_limit = 0;
   const coupling::AeroelasticDynamics iterative(sys, it);
-  const auto a = stability::eigenvalues_near(direct, w0.data(), {mu}, {0.0, w1}, eig);
-  const auto b = stability::eigenvalues_near(iterative, w0.data(), {mu}, {0.0, w1}, eig);
+  const auto a = stability::eigenvalues_near(direct, w0.data(), {mu, 1.0}, {0.0, w1}, eig);
+  const auto b = stability::eigenvalues_near(iterative, w0.data(), {mu, 1.0}, {0.0, w1}, eig);
   ASSERT_TRUE(a.converged) << a.message;
   ASSERT_TRUE(b.converged) << b.message;
   const std::complex<double> la = a.pairs[0].value, lb = b.pairs[0].value;

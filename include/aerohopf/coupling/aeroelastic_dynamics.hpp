@@ -27,18 +27,23 @@ struct ShiftedSolveOptions {
   double rel_tol = 1e-10;
 };
 
+/// Parameters p = {mu, r}: mu the density ratio, r = U / U_ref the free-stream speed relative to
+/// the one the structural model was made for (optional, 1 if absent). In flow time L/U the
+/// structure's stiffness and damping scale as K / r^2 and C / r at fixed mu, so r traces the
+/// flutter speed at a fixed mass ratio (the Isogai case's speed index) and mu the density.
 class AeroelasticDynamics : public stability::DynamicalSystem {
  public:
   /// Views `sys` (which must outlive this object).
   explicit AeroelasticDynamics(const AeroelasticSystem& sys, ShiftedSolveOptions o = {}) : sys_(sys), opts_(o) {}
 
   std::size_t size() const override { return sys_.size(); }
-  std::size_t n_params() const override { return 1; }
-  std::string param_name(std::size_t) const override { return "mu"; }
-  void rhs(const double* w, const std::vector<double>& p, double* f) const override { sys_.rhs(w, p[0], f); }
+  std::size_t n_params() const override { return 2; }
+  std::string param_name(std::size_t k) const override { return k == 0 ? "mu" : "speed_ratio"; }
+  /// R(w, mu) of the system with the structural K / r^2 and C / r.
+  void rhs(const double* w, const std::vector<double>& p, double* f) const override;
   /// y = A x, exact: the assembled blocks or the central difference (ShiftedSolveOptions).
   void jacobian_times(const double* w, const std::vector<double>& p, const double* x, double* y) const override;
-  /// dR/dmu = [0; 0; M^{-1} Q], analytic.
+  /// dR/dmu = [0; 0; M^{-1} Q] and dR/dr = [0; 0; M^{-1}(2 K q / r^3 + C qdot / r^2)], analytic.
   void param_derivative(const double* w, const std::vector<double>& p, std::size_t k, double* df) const override;
   /// The assembled coupled Jacobian as a scalar sparse matrix (exact level: second-order A_ff;
   /// approximate: first-order).
@@ -49,6 +54,9 @@ class AeroelasticDynamics : public stability::DynamicalSystem {
                                                            stability::JacobianLevel level) const override;
 
   const AeroelasticSystem& system() const { return sys_; }
+  /// dR_s/ds of the structure alone at speed ratio r: [[0, I], [-M^{-1} K / r^2, -M^{-1} C / r]].
+  Eigen::MatrixXd structure_state_jacobian(double r) const;
+  static double speed_ratio(const std::vector<double>& p) { return p.size() > 1 ? p[1] : 1.0; }
 
  private:
   struct Assembled {
@@ -64,8 +72,10 @@ class AeroelasticDynamics : public stability::DynamicalSystem {
   mutable std::unique_ptr<Assembled> cache_;
 };
 
-/// The block-LU preconditioner of (A - sigma I) described above, built at (w, mu).
+/// The block-LU preconditioner of (A - sigma I) described above, built at (w, mu); `Js` is the
+/// structure's own dR_s/ds (the speed ratio's scaling applied).
 std::unique_ptr<stability::ShiftedSolver> coupled_block_preconditioner(const AeroelasticSystem& sys, const double* w,
-                                                                       double mu, std::complex<double> sigma);
+                                                                       double mu, std::complex<double> sigma,
+                                                                       const Eigen::MatrixXd& Js);
 
 }  // namespace aerohopf::coupling
