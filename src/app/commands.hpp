@@ -37,5 +37,6 @@ struct Command {
 Command register_grid_command(CLI::App& app);
 Command register_steady_command(CLI::App& app);
 Command register_modes_command(CLI::App& app);
+Command register_hopf_command(CLI::App& app);
 
 }  // namespace aerohopf::app

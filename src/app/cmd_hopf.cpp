@@ -1,0 +1,214 @@
+// `aerohopf hopf CASE --out DIR`: the flutter point of a case as a Hopf bifurcation, solved
+// directly. The rigid steady flow is solved first; the parameter (the free-stream speed ratio at
+// fixed density, or the density ratio at fixed speed) is swept to bracket the first crossing of
+// the critical eigenvalue started from the structural frequencies; then KINSOL converges the
+// reduced Hopf system. Writes hopf.json, sweep.csv, history.csv and mode.csv.
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "aerohopf/core/atomic_file.hpp"
+#include "aerohopf/core/error.hpp"
+#include "aerohopf/core/resources.hpp"
+#include "aerohopf/coupling/aeroelastic_builders.hpp"
+#include "aerohopf/coupling/aeroelastic_dynamics.hpp"
+#include "aerohopf/flow/steady_solver.hpp"
+#include "aerohopf/grid/grid_options.hpp"
+#include "aerohopf/stability/hopf_bracket.hpp"
+#include "aerohopf/structure/structure_options.hpp"
+#include "commands.hpp"
+
+namespace aerohopf::app {
+
+namespace {
+
+/// [aeroelastic] and [hopf]: the structural model and the Hopf parameter and its sweep.
+struct HopfCase {
+  bool pitch_plunge = true;
+  structure::PitchPlungeParams pp;
+  double speed_m_s = 0.0, m_ref = 0.0, rho_kg_m3 = 0.0;     // wing
+  double fsi_b = 0.27935, fsi_omega_alpha = 239.3, wing_mass = 1.866, frustum_volume = 0.13035;
+  bool sweep_speed = true;
+  double mu = 0.0;  // the fixed density ratio when sweeping the speed
+  double start = 1.0, end = 2.0;
+  int points = 9;
+  stability::EigenOptions eig;
+  double tol = 1e-10;
+};
+
+HopfCase read_hopf_case(const CaseFile& cf) {
+  HopfCase h;
+  const Section ae = cf.section("aeroelastic");
+  h.pitch_plunge = ae.get_choice("model", "pitch_plunge", {"pitch_plunge", "wing"}) == "pitch_plunge";
+  h.speed_m_s = ae.get_double("speed_m_s", 0.0, 0.0, 1e4);
+  h.m_ref = ae.get_double("m_ref_kg_m2", 0.0, 0.0, 1e12);
+  h.rho_kg_m3 = ae.get_double("rho_kg_m3", 0.0, 0.0, 1e3);
+  h.fsi_b = ae.get_double("fsi_semichord_m", h.fsi_b, 1e-6, 1e3);
+  h.fsi_omega_alpha = ae.get_double("fsi_omega_alpha_rad_s", h.fsi_omega_alpha, 1e-6, 1e6);
+  h.wing_mass = ae.get_double("wing_mass_kg", h.wing_mass, 1e-9, 1e9);
+  h.frustum_volume = ae.get_double("frustum_volume_m3", h.frustum_volume, 1e-12, 1e9);
+  ae.finish();
+  if (h.pitch_plunge) h.pp = structure::read_pitch_plunge(cf.section("pitch_plunge"));
+  if (!h.pitch_plunge && !(h.speed_m_s > 0.0)) fail("{}: the wing model needs aeroelastic.speed_m_s", ae.where("model"));
+  const Section hs = cf.section("hopf");
+  h.sweep_speed = hs.get_choice("parameter", h.pitch_plunge ? "speed" : "mu", {"speed", "mu"}) == "speed";
+  h.mu = hs.get_double("mu", 0.0, 0.0, 1e6);
+  h.start = hs.get_double("sweep_start", h.sweep_speed ? 1.0 : 1e-3, 1e-12, 1e12);
+  h.end = hs.get_double("sweep_end", h.sweep_speed ? 2.0 : 1e-2, 1e-12, 1e12);
+  h.points = hs.get_int("sweep_points", 9, 2, 1000);
+  h.eig.krylov_dim = hs.get_int("eigen_krylov_dim", 30, 4, 500);
+  h.eig.n_wanted = hs.get_int("eigen_wanted", 4, 1, 50);
+  h.tol = hs.get_double("tolerance", 1e-10, 1e-14, 1e-2);
+  hs.finish();
+  return h;
+}
+
+/// The sweep values: linear in the speed ratio, geometric in mu.
+std::vector<double> sweep_values(const HopfCase& h) {
+  std::vector<double> v;
+  for (int i = 0; i < h.points; ++i) {
+    const double t = static_cast<double>(i) / (h.points - 1);
+    v.push_back(h.sweep_speed ? h.start + t * (h.end - h.start) : h.start * std::pow(h.end / h.start, t));
+  }
+  return v;
+}
+
+void run_hopf(const CaseArgs& a) {
+  Stopwatch clock;
+  const CaseFile cf = load_case(a);
+  const grid::GridOptions gopts = grid::read_grid_options(cf.section("grid"));
+  const flow::FlowOptions fopts = flow::read_flow_options(cf.section("flow"));
+  const flow::SteadyOptions sopts = flow::read_steady_options(cf.section("steady"));
+  const HopfCase hc = read_hopf_case(cf);
+  const std::string out = output_dir(a);
+  make_directories(out);
+
+  std::unique_ptr<coupling::AeroelasticSystem> sys;
+  structure::ModalStructure modal;
+  if (hc.pitch_plunge) {
+    AEROHOPF_CHECK(gopts.source == grid::GridSource::Aerofoil, "the pitch-plunge model needs grid.type = \"aerofoil\"");
+    sys = std::make_unique<coupling::AeroelasticSystem>(coupling::make_pitch_plunge_system(
+        grid::build_grid(gopts), fopts, hc.pp, gopts.aerofoil.span_width));
+  } else {
+    AEROHOPF_CHECK(gopts.source == grid::GridSource::Agard445, "the wing model needs grid.type = \"agard445\"");
+    const structure::StructureOptions so = structure::read_structure_options(cf.section("structure"));
+    const structure::ModeSet modes = structure::make_mode_set(so);
+    std::vector<double> zeta = so.damping_ratios;
+    zeta.resize(static_cast<std::size_t>(modes.num_modes()), 0.0);
+    const double L = gopts.agard.root_chord_m;
+    modal = structure::modal_structure(modes, zeta, hc.m_ref > 0.0 ? hc.m_ref : modes.generalized_masses[0], L,
+                                       hc.speed_m_s);
+    sys = std::make_unique<coupling::AeroelasticSystem>(
+        coupling::make_wing_system(grid::build_grid(gopts), fopts, modal, gopts.agard.semispan_m / L));
+  }
+  spdlog::info("hopf: {} model, M = {}, {} flow cells, {} structural dofs; sweeping {} from {} to {}",
+               hc.pitch_plunge ? "pitch-plunge" : "wing", fopts.mach, sys->flow().n_cells(), sys->n_modes(),
+               hc.sweep_speed ? "the speed ratio" : "mu", hc.start, hc.end);
+
+  // The rigid steady flow (symmetric case: it is the equilibrium for every mu and speed).
+  flow::EulerSystem flow = sys->flow();
+  std::vector<double> wf(flow.size());
+  flow.set_free_stream(wf.data());
+  const flow::SteadyResult st = flow::solve_steady(flow, wf, sopts, {});
+  if (!st.converged) fail("the steady flow did not converge: {}", st.message);
+  spdlog::info("steady flow: {:.1f} orders in {} steps", st.drop_orders, st.steps);
+  const std::vector<double> w0 = sys->rest_state(&wf);
+  const double steady_s = clock.seconds();
+
+  const coupling::AeroelasticDynamics dyn(*sys);
+  double mu_fixed = hc.mu;
+  if (mu_fixed <= 0.0)
+    mu_fixed = hc.pitch_plunge ? structure::pitch_plunge_mu(hc.pp)
+                               : structure::density_ratio(hc.rho_kg_m3, modal.length_m, modal.m_ref);
+  if (hc.sweep_speed && !(mu_fixed > 0.0)) fail("sweeping the speed needs hopf.mu or aeroelastic.rho_kg_m3");
+  const std::size_t k = hc.sweep_speed ? 1 : 0;
+  std::vector<double> p{mu_fixed, 1.0};
+  const Eigen::VectorXd wn = sys->model().natural_frequencies();
+  std::vector<double> shifts(wn.data(), wn.data() + wn.size());
+  std::ostringstream sweep;
+  sweep << (hc.sweep_speed ? "speed_ratio" : "mu") << ",re_lambda,im_lambda\n";
+  const stability::HopfBracket br =
+      stability::bracket_hopf(dyn, w0, p, k, sweep_values(hc), shifts, hc.eig, [&](const stability::SweepPoint& s) {
+        spdlog::info("sweep {} = {:.6g}: critical eigenvalue {:.5e} {:+.5e}i", hc.sweep_speed ? "U/U_ref" : "mu", s.mu,
+                     s.critical.real(), s.critical.imag());
+        sweep << fmt::format("{:.10g},{:.10e},{:.10e}\n", s.mu, s.critical.real(), s.critical.imag());
+      });
+  write_text_atomically(out + "/sweep.csv", sweep.str());
+  if (!br.found) fail("no Hopf point bracketed: {}", br.message);
+
+  stability::HopfOptions ho;
+  ho.k_mu = k;
+  ho.newton.ftol = ho.newton.step_tol = hc.tol;
+  ho.preconditioner_level = sys->size() <= coupling::ShiftedSolveOptions{}.direct_limit
+                                ? stability::JacobianLevel::Exact
+                                : stability::JacobianLevel::Approximate;
+  const stability::HopfResult h = stability::solve_hopf(dyn, p, br.guess, ho);
+  std::ostringstream hist;
+  hist << "newton_step,residual,linear_iterations\n";
+  for (std::size_t i = 0; i < h.residual_history.size(); ++i)
+    hist << fmt::format("{},{:.6e},{}\n", i, h.residual_history[i],
+                        i > 0 && i - 1 < h.linear_iterations.size() ? h.linear_iterations[i - 1] : 0);
+  write_text_atomically(out + "/history.csv", hist.str());
+  if (!h.converged) fail("the Hopf solve did not converge: {}", h.message);
+
+  // The flutter mode's structural part: amplitude and phase of each coordinate.
+  std::ostringstream mode;
+  mode << "dof,re,im,amplitude,phase_deg\n";
+  for (int i = 0; i < sys->n_modes(); ++i) {
+    const std::size_t at = sys->n_flow() + static_cast<std::size_t>(i);
+    const std::complex<double> z(h.P1[at], h.P2[at]);
+    mode << fmt::format("{},{:.8e},{:.8e},{:.8e},{:.4f}\n", i + 1, z.real(), z.imag(), std::abs(z),
+                        std::arg(z) * 180.0 / 3.14159265358979323846);
+  }
+  write_text_atomically(out + "/mode.csv", mode.str());
+
+  const double mu = hc.sweep_speed ? mu_fixed : h.mu, r = hc.sweep_speed ? h.mu : 1.0;
+  nlohmann::json j;
+  j["converged"] = h.converged;
+  j["mach"] = fopts.mach;
+  j["mu"] = mu;
+  j["speed_ratio"] = r;
+  j["omega"] = h.omega;
+  j["newton_steps"] = h.newton_steps;
+  j["linear_iterations"] = h.linear_iterations;
+  j["residual_norm"] = h.residual_history.empty() ? 0.0 : h.residual_history.back();
+  j["steady_s"] = steady_s;
+  j["wall_s"] = clock.seconds();
+  j["peak_rss_mb"] = peak_rss_mb();
+  if (hc.pitch_plunge) {
+    const double u_star = hc.pp.u_star * r, mass_ratio = 1.0 / (3.14159265358979323846 * mu);
+    j["u_star"] = u_star;
+    j["mass_ratio"] = mass_ratio;
+    j["fsi"] = u_star / std::sqrt(mass_ratio);  // the speed index V* = U / (b omega_alpha sqrt(mass ratio))
+    j["freq_ratio"] = h.omega * u_star / 2.0;    // omega / omega_alpha (omega in c / U)
+  } else {
+    const double U = hc.speed_m_s * r, rho = structure::density_from_ratio(mu, modal.length_m, modal.m_ref);
+    j["U_inf"] = U;
+    j["rho_inf"] = rho;
+    j["omega_rad_s"] = h.omega * U / modal.length_m;
+    j["freq_hz"] = j["omega_rad_s"].get<double>() / (2.0 * 3.14159265358979323846);
+    const double mass_ratio = hc.wing_mass / (rho * hc.frustum_volume);
+    j["mass_ratio"] = mass_ratio;
+    j["fsi"] = U / (hc.fsi_b * hc.fsi_omega_alpha * std::sqrt(mass_ratio));
+    j["freq_ratio"] = j["omega_rad_s"].get<double>() / hc.fsi_omega_alpha;
+  }
+  write_text_atomically(out + "/hopf.json", j.dump(2) + "\n");
+  spdlog::info("Hopf point: {} = {:.8g}, omega = {:.8g}; FSI {:.5f}, frequency ratio {:.5f} ({} Newton steps, {:.1f} s)",
+               hc.sweep_speed ? "U/U_ref" : "mu", h.mu, h.omega, j["fsi"].get<double>(),
+               j["freq_ratio"].get<double>(), h.newton_steps, clock.seconds());
+  spdlog::info("wrote {}/hopf.json, sweep.csv, history.csv, mode.csv", out);
+}
+
+}  // namespace
+
+Command register_hopf_command(CLI::App& app) {
+  auto args = std::make_shared<CaseArgs>();
+  CLI::App* cmd = app.add_subcommand("hopf", "Flutter point as a Hopf bifurcation: hopf.json, sweep.csv, history.csv");
+  add_case_args(*cmd, *args);
+  return {cmd, [args] { run_hopf(*args); }};
+}
+
+}  // namespace aerohopf::app

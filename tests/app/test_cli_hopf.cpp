@@ -1,0 +1,78 @@
+// `aerohopf hopf` on examples/isogai (on a small slab): hopf.json with the keys users read, a
+// Hopf speed inside the sweep's sign-change bracket, and one-line errors for bad input.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "test_support.hpp"
+
+using aerohopf::testing::run_cli;
+using aerohopf::testing::scratch_dir;
+using aerohopf::testing::source_path;
+
+namespace {
+
+const std::string kSmall = " --set grid.n_around=33 --set grid.n_normal=17";
+
+}  // namespace
+
+TEST(CliHopf, IsogaiCaseWritesTheHopfPointInsideTheBracket) {
+  const std::string dir = scratch_dir("cli_hopf");
+  std::string out;
+  ASSERT_EQ(run_cli("hopf " + source_path("examples/isogai/isogai.toml") + " --out " + dir + kSmall, &out), 0) << out;
+  std::ifstream in(dir + "/hopf.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* key : {"converged", "mach", "mu", "omega", "fsi", "freq_ratio", "newton_steps", "linear_iterations",
+                          "residual_norm", "wall_s", "peak_rss_mb", "u_star", "mass_ratio"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_LT(j["residual_norm"].get<double>(), 1e-10);
+  EXPECT_NEAR(j["mass_ratio"].get<double>(), 60.0, 1e-9);
+  // sweep.csv: the last two rows bracket the sign change, and the Hopf speed lies between them.
+  std::ifstream sw(dir + "/sweep.csv");
+  std::string line;
+  std::getline(sw, line);
+  std::vector<std::array<double, 3>> rows;
+  while (std::getline(sw, line)) {
+    std::array<double, 3> r{};
+    char comma;
+    std::istringstream ss(line);
+    ss >> r[0] >> comma >> r[1] >> comma >> r[2];
+    rows.push_back(r);
+  }
+  ASSERT_GE(rows.size(), 2u);
+  const auto& a = rows[rows.size() - 2];
+  const auto& b = rows.back();
+  EXPECT_LT(a[1], 0.0);
+  EXPECT_GT(b[1], 0.0);
+  const double r = j["speed_ratio"].get<double>();
+  EXPECT_GT(r, a[0]);
+  EXPECT_LT(r, b[0]);
+  // omega lies between the bracketing frequencies too (they move little), within 5 %.
+  EXPECT_NEAR(j["omega"].get<double>(), 0.5 * (a[2] + b[2]), 0.05 * a[2]);
+  // The speed index of the reported U* and mass ratio.
+  EXPECT_NEAR(j["fsi"].get<double>(), j["u_star"].get<double>() / std::sqrt(60.0), 1e-12);
+}
+
+TEST(CliHopf, BadInputIsAOneLineError) {
+  const std::string c = "hopf " + source_path("examples/isogai/isogai.toml") + " --out " + scratch_dir("cli_hopf_bad") + kSmall;
+  std::string out;
+  EXPECT_EQ(run_cli(c + " --set hopf.sweep_pints=3", &out), 2);
+  EXPECT_NE(out.find("hopf.sweep_pints"), std::string::npos) << out;
+  EXPECT_EQ(run_cli(c + " --set hopf.parameter=mach", &out), 2);
+  EXPECT_NE(out.find("speed, mu"), std::string::npos) << out;
+  EXPECT_EQ(run_cli(c + " --set pitch_plunge.r_alpha2=1.0", &out), 2);
+  EXPECT_NE(out.find("r_alpha2"), std::string::npos) << out;
+  // A sweep that never crosses says so and writes no hopf.json.
+  const std::string dir = scratch_dir("cli_hopf_nocross");
+  EXPECT_EQ(run_cli("hopf " + source_path("examples/isogai/isogai.toml") + " --out " + dir + kSmall +
+                        " --set hopf.sweep_end=1.2 --set hopf.sweep_points=2",
+                    &out),
+            2);
+  EXPECT_NE(out.find("does not cross"), std::string::npos) << out;
+  EXPECT_FALSE(std::ifstream(dir + "/hopf.json").good());
+}
