@@ -2,7 +2,8 @@
 // directly. The rigid steady flow is solved first; the parameter (the free-stream speed ratio at
 // fixed density, or the density ratio at fixed speed) is swept to bracket the first crossing of
 // the critical eigenvalue started from the structural frequencies; then KINSOL converges the
-// reduced Hopf system. Writes hopf.json, sweep.csv, history.csv and mode.csv.
+// reduced Hopf system. Writes hopf.json, sweep.csv, history.csv, mode.csv and the flutter mode
+// for ParaView (mode.vtm, and one period of the motion in mode_anim.pvd).
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -17,6 +18,7 @@
 #include "aerohopf/coupling/aeroelastic_dynamics.hpp"
 #include "aerohopf/flow/steady_solver.hpp"
 #include "aerohopf/grid/grid_options.hpp"
+#include "aerohopf/grid/vtk.hpp"
 #include "aerohopf/stability/hopf_bracket.hpp"
 #include "aerohopf/structure/structure_options.hpp"
 #include "commands.hpp"
@@ -74,6 +76,52 @@ std::vector<double> sweep_values(const HopfCase& h) {
     v.push_back(h.sweep_speed ? h.start + t * (h.end - h.start) : h.start * std::pow(h.end / h.start, t));
   }
   return v;
+}
+
+/// The flutter mode for ParaView: Re and Im of the flow part of P as cell fields (conserved
+/// variables, per unit structural amplitude), and one period of the motion as a time series
+/// (mode_anim.pvd) of the grid deformed by Re(P_s e^{i phase}), scaled so that the largest surface
+/// displacement is 5 % of the reference length, with the flow perturbation in phase.
+void write_flutter_mode(const std::string& out, const coupling::AeroelasticSystem& sys, const stability::HopfResult& h) {
+  const auto& g = sys.flow().grid();
+  const auto& num = sys.flow().numbering();
+  const int n = sys.n_modes();
+  const std::size_t nf = sys.n_flow();
+  const auto field = [&](const std::vector<double>& P, const char* name) {
+    grid::VtkArray a{name, flow::kNumVars, {}};
+    for (std::size_t b = 0; b < g.blocks.size(); ++b) {
+      const std::size_t off = flow::kNumVars * num.offset[b];
+      a.values.emplace_back(P.begin() + static_cast<std::ptrdiff_t>(off),
+                            P.begin() + static_cast<std::ptrdiff_t>(off + flow::kNumVars * g.blocks[b].cell_count()));
+    }
+    return a;
+  };
+  grid::write_vtk(out, "mode", g, {field(h.P1, "P_re"), field(h.P2, "P_im")});
+  // Scale: the largest surface displacement of Re/Im combinations about 5 % of L.
+  double surf = 0.0;
+  for (int m = 0; m < n; ++m)
+    surf += std::abs(std::complex<double>(h.P1[nf + m], h.P2[nf + m])) * sys.motion().max_surface_displacement(m);
+  const double scale = surf > 0.0 ? 0.05 / surf : 0.0;
+  constexpr int kFrames = 12;
+  std::ostringstream pvd;
+  pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (int f = 0; f < kFrames; ++f) {
+    const double phase = 2.0 * 3.14159265358979323846 * f / kFrames;
+    const double c = std::cos(phase), s_ = std::sin(phase);
+    std::vector<double> q(static_cast<std::size_t>(n));
+    for (int m = 0; m < n; ++m) q[m] = scale * (c * h.P1[nf + m] - s_ * h.P2[nf + m]);
+    coupling::BlockPoints x;
+    sys.motion().positions(q.data(), x);
+    grid::MultiBlockGrid moved = g;
+    for (std::size_t b = 0; b < moved.blocks.size(); ++b) moved.blocks[b].points() = x[b];
+    std::vector<double> dw(nf);
+    for (std::size_t i = 0; i < nf; ++i) dw[i] = scale * (c * h.P1[i] - s_ * h.P2[i]);
+    const std::string base = fmt::format("mode_anim_{:02d}", f);
+    grid::write_vtk(out, base, moved, {field(dw, "dw")});
+    pvd << fmt::format("<DataSet timestep=\"{}\" file=\"{}.vtm\"/>\n", f, base);
+  }
+  pvd << "</Collection>\n</VTKFile>\n";
+  write_text_atomically(out + "/mode_anim.pvd", pvd.str());
 }
 
 void run_hopf(const CaseArgs& a) {
@@ -164,6 +212,7 @@ void run_hopf(const CaseArgs& a) {
                         std::arg(z) * 180.0 / 3.14159265358979323846);
   }
   write_text_atomically(out + "/mode.csv", mode.str());
+  write_flutter_mode(out, *sys, h);
 
   const double mu = hc.sweep_speed ? mu_fixed : h.mu, r = hc.sweep_speed ? h.mu : 1.0;
   nlohmann::json j;
@@ -199,7 +248,7 @@ void run_hopf(const CaseArgs& a) {
   spdlog::info("Hopf point: {} = {:.8g}, omega = {:.8g}; FSI {:.5f}, frequency ratio {:.5f} ({} Newton steps, {:.1f} s)",
                hc.sweep_speed ? "U/U_ref" : "mu", h.mu, h.omega, j["fsi"].get<double>(),
                j["freq_ratio"].get<double>(), h.newton_steps, clock.seconds());
-  spdlog::info("wrote {}/hopf.json, sweep.csv, history.csv, mode.csv", out);
+  spdlog::info("wrote {}/hopf.json, sweep.csv, history.csv, mode.csv, mode.vtm and mode_anim.pvd (ParaView)", out);
 }
 
 }  // namespace

@@ -30,6 +30,10 @@ TEST(CliHopf, IsogaiCaseWritesTheHopfPointInsideTheBracket) {
                           "residual_norm", "wall_s", "peak_rss_mb", "u_star", "mass_ratio"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_TRUE(std::ifstream(dir + "/mode.vtm").good());
+  const std::string pvd = aerohopf::testing::read_file(dir + "/mode_anim.pvd");
+  EXPECT_NE(pvd.find("mode_anim_11.vtm"), std::string::npos) << pvd;
+  EXPECT_TRUE(std::ifstream(dir + "/mode_anim_11.vtm").good());
   EXPECT_LT(j["residual_norm"].get<double>(), 1e-10);
   EXPECT_NEAR(j["mass_ratio"].get<double>(), 60.0, 1e-9);
   // sweep.csv: the last two rows bracket the sign change, and the Hopf speed lies between them.
