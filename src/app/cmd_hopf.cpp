@@ -6,6 +6,7 @@
 // for ParaView (mode.vtm, and one period of the motion in mode_anim.pvd).
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -190,6 +191,14 @@ void run_hopf(const CaseArgs& a) {
   stability::HopfOptions ho;
   ho.k_mu = k;
   ho.newton.ftol = ho.newton.step_tol = hc.tol;
+  // The reduced form holds w0 fixed; allow the residual the steady solve actually reached.
+  {
+    std::vector<double> r0(sys->size());
+    dyn.rhs(w0.data(), p, r0.data());
+    double worst = 0.0;
+    for (double v : r0) worst = std::max(worst, std::abs(v));
+    ho.equilibrium_tol = std::max(ho.equilibrium_tol, 2.0 * worst);
+  }
   ho.preconditioner_level = sys->size() <= coupling::ShiftedSolveOptions{}.direct_limit
                                 ? stability::JacobianLevel::Exact
                                 : stability::JacobianLevel::Approximate;
