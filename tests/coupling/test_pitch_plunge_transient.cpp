@@ -1,0 +1,106 @@
+// Time-domain check of the CFD pitch-plunge Hopf point (Isogai case A, M 0.7, mass ratio 60, on
+// a small slab): CVODE transients of the same semi-discrete coupled system at 0.95 and 1.05 times
+// the Hopf speed, from a small pitch-rate perturbation. The response decays below and grows
+// above, and the growth rate and frequency fitted to the pitch history agree with the critical
+// eigenvalue at the same speeds (two independent routes: time marching against shift-invert
+// Arnoldi), IDA on the residual form gives the same growth rate as CVODE, and the neutral speed
+// interpolated from the two growth rates matches the Hopf speed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "aerohopf/coupling/aeroelastic_builders.hpp"
+#include "aerohopf/coupling/aeroelastic_dynamics.hpp"
+#include "aerohopf/flow/steady_solver.hpp"
+#include "aerohopf/grid/generators.hpp"
+#include "aerohopf/stability/hopf_bracket.hpp"
+#include "aerohopf/timedomain/response_analysis.hpp"
+#include "aerohopf/timedomain/transient.hpp"
+
+using namespace aerohopf;
+
+TEST(PitchPlungeTransient, GrowthRatesChangeSignAcrossTheHopfSpeed) {
+  grid::AerofoilSlabParams gp;
+  gp.section = "naca64a010";
+  gp.o.n_around = 33;
+  gp.o.n_normal = 17;
+  flow::FlowOptions fo;
+  fo.mach = 0.7;
+  const structure::PitchPlungeParams pp = structure::isogai_case_a(8.0);
+  const coupling::AeroelasticSystem sys =
+      coupling::make_pitch_plunge_system(grid::make_aerofoil_slab(gp), fo, pp, gp.span_width);
+  flow::EulerSystem flow = sys.flow();
+  std::vector<double> wf(flow.size());
+  flow.set_free_stream(wf.data());
+  ASSERT_TRUE(flow::solve_steady(flow, wf, flow::SteadyOptions{}, {}).converged);
+  const std::vector<double> w0 = sys.rest_state(&wf);
+  const coupling::AeroelasticDynamics dyn(sys);
+  const double mu = structure::pitch_plunge_mu(pp);
+  // The Hopf point (as in test_pitch_plunge_hopf).
+  const auto br = stability::bracket_hopf(dyn, w0, {mu, 1.0}, 1, {1.375, 1.5},
+                                          {sys.model().natural_frequencies()[0], 0.25}, stability::EigenOptions{});
+  ASSERT_TRUE(br.found) << br.message;
+  stability::HopfOptions ho;
+  ho.k_mu = 1;
+  ho.preconditioner_level = stability::JacobianLevel::Exact;
+  const auto h = stability::solve_hopf(dyn, {mu, 1.0}, br.guess, ho);
+  ASSERT_TRUE(h.converged) << h.message;
+
+  double sigma[2] = {0.0, 0.0};
+  const double ratios[2] = {0.95 * h.mu, 1.05 * h.mu};
+  for (int side = 0; side < 2; ++side) {
+    const std::vector<double> p{mu, ratios[side]};
+    const auto cp = stability::find_critical_pair(dyn, w0.data(), p, {h.omega}, stability::EigenOptions{});
+    ASSERT_TRUE(cp.found) << cp.message;
+    std::vector<double> w = w0;
+    w[sys.n_flow() + 3] = 1e-4;  // pitch rate
+    timedomain::TransientOptions to;
+    const double period = 2.0 * 3.14159265358979323846 / h.omega;
+    to.t_end = 5.0 * period;
+    to.max_step = period / 40.0;
+    to.rtol = 1e-5;
+    to.atol = 1e-10;
+    std::vector<double> t, alpha;
+    const auto res = timedomain::integrate_cvode(dyn, w, p, to, [&](double tt, const std::vector<double>& ww,
+                                                                    const timedomain::TransientStats&) {
+      t.push_back(tt);
+      alpha.push_back(ww[sys.n_flow() + 1]);
+      return true;
+    });
+    ASSERT_TRUE(res.completed) << res.message;
+    timedomain::ResponseOptions ro;
+    ro.t_start = period;  // skip the start-up transient of the flow modes
+    const auto fit = timedomain::pencil_fit_estimate(t, alpha, ro);
+    ASSERT_TRUE(fit.valid) << fit.message;
+    sigma[side] = fit.growth_rate;
+    std::printf("[ cvode  ] U/U_ref %.5f: fit %.5e %+.5ei, eigenvalue %.5e %+.5ei; %ld steps, %ld GMRES\n",
+                ratios[side], fit.growth_rate, fit.frequency, cp.critical.value.real(), cp.critical.value.imag(),
+                res.steps, res.linear_iterations);
+    EXPECT_NEAR(fit.growth_rate, cp.critical.value.real(), 0.05 * std::abs(cp.critical.value.real()) + 2e-5);
+    EXPECT_NEAR(fit.frequency, cp.critical.value.imag(), 0.01 * cp.critical.value.imag());
+    if (side == 1) {
+      // IDA on the residual form w' - R(w) = 0, the second integrator: the same growth rate.
+      std::vector<double> ti, ai;
+      const auto ri = timedomain::integrate_ida(dyn, w, p, to, [&](double tt, const std::vector<double>& ww,
+                                                                  const timedomain::TransientStats&) {
+        ti.push_back(tt);
+        ai.push_back(ww[sys.n_flow() + 1]);
+        return true;
+      });
+      ASSERT_TRUE(ri.completed) << ri.message;
+      const auto fi = timedomain::pencil_fit_estimate(ti, ai, ro);
+      ASSERT_TRUE(fi.valid) << fi.message;
+      std::printf("[ ida    ] U/U_ref %.5f: fit %.5e %+.5ei; %ld steps\n", ratios[side], fi.growth_rate, fi.frequency,
+                  ri.steps);
+      EXPECT_NEAR(fi.growth_rate, fit.growth_rate, 0.02 * std::abs(fit.growth_rate));
+      EXPECT_NEAR(fi.frequency, fit.frequency, 0.01 * fit.frequency);
+    }
+  }
+  EXPECT_LT(sigma[0], 0.0);
+  EXPECT_GT(sigma[1], 0.0);
+  // The neutral speed by linear interpolation of the growth rates, against the Hopf speed.
+  const double r_tm = ratios[0] - sigma[0] * (ratios[1] - ratios[0]) / (sigma[1] - sigma[0]);
+  std::printf("[ neutral] time marching U/U_ref %.6f, Hopf %.6f\n", r_tm, h.mu);
+  EXPECT_NEAR(r_tm, h.mu, 0.01 * h.mu);
+}
