@@ -187,6 +187,7 @@ void run_hopf(const CaseArgs& a) {
       });
   write_text_atomically(out + "/sweep.csv", sweep.str());
   if (!br.found) fail("no Hopf point bracketed: {}", br.message);
+  const double sweep_s = clock.seconds() - steady_s;
 
   stability::HopfOptions ho;
   ho.k_mu = k;
@@ -202,7 +203,9 @@ void run_hopf(const CaseArgs& a) {
   ho.preconditioner_level = sys->size() <= coupling::ShiftedSolveOptions{}.direct_limit
                                 ? stability::JacobianLevel::Exact
                                 : stability::JacobianLevel::Approximate;
+  Stopwatch hopf_clock;
   const stability::HopfResult h = stability::solve_hopf(dyn, p, br.guess, ho);
+  const double hopf_s = hopf_clock.seconds();
   std::ostringstream hist;
   hist << "newton_step,residual,linear_iterations\n";
   for (std::size_t i = 0; i < h.residual_history.size(); ++i)
@@ -234,6 +237,9 @@ void run_hopf(const CaseArgs& a) {
   j["linear_iterations"] = h.linear_iterations;
   j["residual_norm"] = h.residual_history.empty() ? 0.0 : h.residual_history.back();
   j["steady_s"] = steady_s;
+  j["sweep_s"] = sweep_s;
+  j["hopf_s"] = hopf_s;
+  j["hopf_over_steady"] = hopf_s / std::max(steady_s, 1e-300);
   j["wall_s"] = clock.seconds();
   j["peak_rss_mb"] = peak_rss_mb();
   if (hc.pitch_plunge) {
