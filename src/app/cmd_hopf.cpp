@@ -17,6 +17,7 @@
 #include "aerohopf/core/resources.hpp"
 #include "aerohopf/coupling/aeroelastic_builders.hpp"
 #include "aerohopf/coupling/aeroelastic_dynamics.hpp"
+#include "aerohopf/coupling/flutter_start.hpp"
 #include "aerohopf/flow/steady_solver.hpp"
 #include "aerohopf/grid/grid_options.hpp"
 #include "aerohopf/grid/vtk.hpp"
@@ -35,10 +36,16 @@ struct HopfCase {
   double speed_m_s = 0.0, m_ref = 0.0, rho_kg_m3 = 0.0;     // wing
   double fsi_b = 0.27935, fsi_omega_alpha = 239.3, wing_mass = 1.866, frustum_volume = 0.13035;
   bool sweep_speed = true;
+  bool sweep_density = false;  // parameter "density": the sweep bounds in kg/m^3 (wing), mapped to mu
   double mu = 0.0;  // the fixed density ratio when sweeping the speed
   double start = 1.0, end = 2.0;
   int points = 9;
+  bool pk_start = true;  // the structure-reduced (p-k) start; else shift-invert Arnoldi
+  coupling::TransferOptions transfer;
+  double omega_max = 0.0;  // of the transfer table; 0: 1.5 x the highest natural frequency
   stability::EigenOptions eig;
+  std::string preconditioner = "auto";
+  int krylov_dim = 40, max_restarts = 4;  // the Newton steps' GMRES
   double tol = 1e-10;
 };
 
@@ -57,11 +64,22 @@ HopfCase read_hopf_case(const CaseFile& cf) {
   if (h.pitch_plunge) h.pp = structure::read_pitch_plunge(cf.section("pitch_plunge"));
   if (!h.pitch_plunge && !(h.speed_m_s > 0.0)) fail("{}: the wing model needs aeroelastic.speed_m_s", ae.where("model"));
   const Section hs = cf.section("hopf");
-  h.sweep_speed = hs.get_choice("parameter", h.pitch_plunge ? "speed" : "mu", {"speed", "mu"}) == "speed";
+  const std::string par = hs.get_choice("parameter", h.pitch_plunge ? "speed" : "density", {"speed", "mu", "density"});
+  h.sweep_speed = par == "speed";
+  h.sweep_density = par == "density";
+  if (h.sweep_density && h.pitch_plunge)
+    fail("{}: hopf.parameter = \"density\" needs the wing model (the pitch-plunge case sweeps speed or mu)",
+         hs.where("parameter"));
   h.mu = hs.get_double("mu", 0.0, 0.0, 1e6);
-  h.start = hs.get_double("sweep_start", h.sweep_speed ? 1.0 : 1e-3, 1e-12, 1e12);
-  h.end = hs.get_double("sweep_end", h.sweep_speed ? 2.0 : 1e-2, 1e-12, 1e12);
-  h.points = hs.get_int("sweep_points", 9, 2, 1000);
+  h.start = hs.get_double("sweep_start", h.sweep_speed ? 1.0 : h.sweep_density ? 0.01 : 1e-3, 1e-12, 1e12);
+  h.end = hs.get_double("sweep_end", h.sweep_speed ? 2.0 : h.sweep_density ? 0.2 : 1e-2, 1e-12, 1e12);
+  h.points = hs.get_int("sweep_points", 9, 2, 100000);
+  h.pk_start = hs.get_choice("start", "pk", {"pk", "arnoldi"}) == "pk";
+  h.transfer.points = hs.get_int("transfer_points", h.transfer.points, 3, 200);
+  h.omega_max = hs.get_double("transfer_omega_max", 0.0, 0.0, 1e6);
+  h.preconditioner = hs.get_choice("preconditioner", "auto", {"auto", "exact", "approximate"});
+  h.krylov_dim = hs.get_int("krylov_dim", h.krylov_dim, 5, 1000);
+  h.max_restarts = hs.get_int("krylov_restarts", h.max_restarts, 0, 100);
   h.eig.krylov_dim = hs.get_int("eigen_krylov_dim", 30, 4, 500);
   h.eig.n_wanted = hs.get_int("eigen_wanted", 4, 1, 50);
   h.tol = hs.get_double("tolerance", 1e-10, 1e-14, 1e-2);
@@ -125,6 +143,64 @@ void write_flutter_mode(const std::string& out, const coupling::AeroelasticSyste
   write_text_atomically(out + "/mode_anim.pvd", pvd.str());
 }
 
+/// The Hopf guess from the parameter sweep, by the structure-reduced p-k start (default) or by
+/// shift-invert Arnoldi on the whole system at every sweep value; writes sweep.csv.
+stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,
+                             const std::vector<double>& w0, const std::vector<double>& p, std::size_t k,
+                             const std::vector<double>& values, const std::string& out) {
+  const char* name = hc.sweep_speed ? "U/U_ref" : "mu";
+  const Eigen::VectorXd wn = dyn.system().model().natural_frequencies();
+  std::ostringstream sweep;
+  sweep << (hc.sweep_speed ? "speed_ratio" : "mu") << ",re_lambda,im_lambda";
+  if (!hc.pk_start) {
+    sweep << "\n";
+    std::vector<double> shifts(wn.data(), wn.data() + wn.size());
+    const stability::HopfBracket br =
+        stability::bracket_hopf(dyn, w0, p, k, values, shifts, hc.eig, [&](const stability::SweepPoint& s) {
+          spdlog::info("sweep {} = {:.6g}: critical eigenvalue {:.5e} {:+.5e}i", name, s.mu, s.critical.real(),
+                       s.critical.imag());
+          sweep << fmt::format("{:.10g},{:.10e},{:.10e}\n", s.mu, s.critical.real(), s.critical.imag());
+        });
+    write_text_atomically(out + "/sweep.csv", sweep.str());
+    if (!br.found) fail("no Hopf point bracketed: {}", br.message);
+    return br.guess;
+  }
+  for (Eigen::Index b = 0; b < wn.size(); ++b) sweep << fmt::format(",re_branch{0},im_branch{0}", b + 1);
+  sweep << "\n";
+  // The table spans the natural frequencies at every sweep value (they scale as 1 / r).
+  const double r_min = hc.sweep_speed ? std::min(hc.start, hc.end) : 1.0;
+  const double omega_max = hc.omega_max > 0.0 ? hc.omega_max : 1.5 * wn.maxCoeff() / r_min;
+  Stopwatch table_clock;
+  const coupling::AeroTransfer H(dyn.system(), w0.data(), 0.0, omega_max, hc.transfer,
+                                 [&](int j, double omega, int its) {
+                                   spdlog::info("aerodynamic transfer H(i omega) {}/{} at omega = {:.5g}: {} GMRES "
+                                                "iterations ({:.1f} s)",
+                                                j + 1, hc.transfer.points, omega, its, table_clock.seconds());
+                                 });
+  const coupling::PkStart st =
+      coupling::pk_hopf_start(dyn, H, w0, p, k, values, {}, [&](const coupling::PkSweepPoint& pt) {
+        if (pt.critical < 0) {
+          spdlog::warn("sweep {} = {:.6g}: no branch converged ({})", name, pt.value,
+                       pt.branches.empty() ? "" : pt.branches[0].message);
+          return;
+        }
+        const auto l = pt.branches[static_cast<std::size_t>(pt.critical)].lambda;
+        spdlog::info("sweep {} = {:.6g}: critical p-k eigenvalue {:.5e} {:+.5e}i (branch {})", name, pt.value,
+                     l.real(), l.imag(), pt.critical + 1);
+        sweep << fmt::format("{:.10g},{:.10e},{:.10e}", pt.value, l.real(), l.imag());
+        for (const auto& e : pt.branches)
+          sweep << (e.converged ? fmt::format(",{:.10e},{:.10e}", e.lambda.real(), e.lambda.imag()) : ",,");
+        sweep << "\n";
+      });
+  write_text_atomically(out + "/sweep.csv", sweep.str());
+  if (!st.found) fail("no Hopf point bracketed: {}", st.message);
+  spdlog::info("p-k crossing: branch {}, {} = {:.8g}, omega = {:.8g} (interpolated H: {:.8g}, {:.8g}; {} direct "
+               "evaluations; {} flow solves, {} GMRES iterations, {:.1f} s)",
+               st.branch + 1, name, st.guess.mu, st.guess.omega, st.interpolated_value, st.interpolated_omega,
+               st.refine_evaluations, H.flow_solves(), H.gmres_iterations(), table_clock.seconds());
+  return st.guess;
+}
+
 void run_hopf(const CaseArgs& a) {
   Stopwatch clock;
   const CaseFile cf = load_case(a);
@@ -175,23 +251,17 @@ void run_hopf(const CaseArgs& a) {
   if (hc.sweep_speed && !(mu_fixed > 0.0)) fail("sweeping the speed needs hopf.mu or aeroelastic.rho_kg_m3");
   const std::size_t k = hc.sweep_speed ? 1 : 0;
   std::vector<double> p{mu_fixed, 1.0};
-  const Eigen::VectorXd wn = sys->model().natural_frequencies();
-  std::vector<double> shifts(wn.data(), wn.data() + wn.size());
-  std::ostringstream sweep;
-  sweep << (hc.sweep_speed ? "speed_ratio" : "mu") << ",re_lambda,im_lambda\n";
-  const stability::HopfBracket br =
-      stability::bracket_hopf(dyn, w0, p, k, sweep_values(hc), shifts, hc.eig, [&](const stability::SweepPoint& s) {
-        spdlog::info("sweep {} = {:.6g}: critical eigenvalue {:.5e} {:+.5e}i", hc.sweep_speed ? "U/U_ref" : "mu", s.mu,
-                     s.critical.real(), s.critical.imag());
-        sweep << fmt::format("{:.10g},{:.10e},{:.10e}\n", s.mu, s.critical.real(), s.critical.imag());
-      });
-  write_text_atomically(out + "/sweep.csv", sweep.str());
-  if (!br.found) fail("no Hopf point bracketed: {}", br.message);
+  std::vector<double> values = sweep_values(hc);
+  if (hc.sweep_density)
+    for (double& v : values) v = structure::density_ratio(v, modal.length_m, modal.m_ref);
+  const stability::HopfGuess guess = bracket(hc, dyn, w0, p, k, values, out);
   const double sweep_s = clock.seconds() - steady_s;
 
   stability::HopfOptions ho;
   ho.k_mu = k;
   ho.newton.ftol = ho.newton.step_tol = hc.tol;
+  ho.newton.krylov_dim = hc.krylov_dim;
+  ho.newton.max_restarts = hc.max_restarts;
   // The reduced form holds w0 fixed; allow the residual the steady solve actually reached.
   {
     std::vector<double> r0(sys->size());
@@ -200,11 +270,11 @@ void run_hopf(const CaseArgs& a) {
     for (double v : r0) worst = std::max(worst, std::abs(v));
     ho.equilibrium_tol = std::max(ho.equilibrium_tol, 2.0 * worst);
   }
-  ho.preconditioner_level = sys->size() <= coupling::ShiftedSolveOptions{}.direct_limit
-                                ? stability::JacobianLevel::Exact
-                                : stability::JacobianLevel::Approximate;
+  // auto: the exact (sparse LU) preconditioner on small systems only; its fill grows fast in 3D.
+  const bool exact = hc.preconditioner == "exact" || (hc.preconditioner == "auto" && sys->size() <= 5000);
+  ho.preconditioner_level = exact ? stability::JacobianLevel::Exact : stability::JacobianLevel::Approximate;
   Stopwatch hopf_clock;
-  const stability::HopfResult h = stability::solve_hopf(dyn, p, br.guess, ho);
+  const stability::HopfResult h = stability::solve_hopf(dyn, p, guess, ho);
   const double hopf_s = hopf_clock.seconds();
   std::ostringstream hist;
   hist << "newton_step,residual,linear_iterations\n";
@@ -213,6 +283,7 @@ void run_hopf(const CaseArgs& a) {
                         i > 0 && i - 1 < h.linear_iterations.size() ? h.linear_iterations[i - 1] : 0);
   write_text_atomically(out + "/history.csv", hist.str());
   if (!h.converged) fail("the Hopf solve did not converge: {}", h.message);
+  if (!h.earlier_attempts.empty()) spdlog::warn("Hopf solve converged on attempt {}; before: {}", h.attempts, h.earlier_attempts);
 
   // The flutter mode's structural part: amplitude and phase of each coordinate.
   std::ostringstream mode;

@@ -132,6 +132,7 @@ HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const H
       if (nr.converged && why.empty()) {
         out.converged = true;
         out.message.clear();
+        out.earlier_attempts = reasons;
         return out;
       }
     } catch (const Error& e) {

@@ -48,6 +48,7 @@ struct HopfResult {
   std::vector<long> linear_iterations;     ///< Krylov iterations per Newton step (last attempt)
   std::vector<double> residual_history;    ///< ||R_A||_inf per Newton iterate (last attempt)
   std::string message;                     ///< empty when converged; else every attempt's reason
+  std::string earlier_attempts;            ///< when converged on a retry: why the earlier attempts failed
 };
 
 /// Solves R_A(w_A) = 0 from the guess; p supplies the fixed parameters (p[k_mu] is replaced by mu).

@@ -1,0 +1,120 @@
+#pragma once
+// Structure-reduced eigen start for the aeroelastic Hopf solve (the p-k method of flutter
+// analysis, used here only to start Newton). Eliminating the flow from (A - lambda I) x = 0
+// leaves the structure's 2n x 2n nonlinear eigenproblem
+//
+//   T(lambda) x_s = lambda x_s,   T(lambda) = J_s(r) + F(mu) H(lambda),
+//   H(lambda) = dQ/ds - dQ/dw_f (A_ff - lambda I)^{-1} A_fs      (n x 2n),
+//
+// with F(mu) = [0; mu M^{-1}] and J_s(r) the structure's own Jacobian at speed ratio r. The
+// aerodynamic transfer matrix H does not depend on mu or r, so it is tabulated once on the
+// imaginary axis lambda = i omega (2n complex flow solves per frequency) and interpolated in
+// omega; p-k eigenvalues (lambda an eigenvalue of T(i Im lambda)) then cost no flow work for any
+// (mu, r). Where Re lambda = 0 a p-k eigenvalue is an eigenvalue of A exactly, so the crossing
+// found this way is the Hopf point up to the interpolation and flow-solve errors.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <complex>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "aerohopf/coupling/aeroelastic_dynamics.hpp"
+#include "aerohopf/stability/hopf_bracket.hpp"
+
+namespace aerohopf::coupling {
+
+struct TransferOptions {
+  int points = 17;  ///< Chebyshev-Lobatto frequencies on [omega_min, omega_max]
+  int restart = 30;        ///< GMRES(m) on the real 2N form of (A_ff - i omega) y = b
+  int max_iters = 2000;
+  double rel_tol = 1e-9;
+};
+
+/// H(i omega) of the system at the equilibrium w0, tabulated and interpolated (barycentric
+/// Chebyshev), plus the flow response to a structural motion. Keeps the exact second-order and
+/// the first-order flow Jacobians (the latter for the block-ILU preconditioner) while it lives.
+class AeroTransfer {
+ public:
+  using Progress = std::function<void(int point, double omega, int gmres_iterations)>;
+  /// Views `sys` (which must outlive this object). Throws aerohopf::Error if a flow solve fails.
+  AeroTransfer(const AeroelasticSystem& sys, const double* w0, double omega_min, double omega_max,
+               const TransferOptions& o = {}, const Progress& progress = {});
+
+  /// Interpolated H(i omega), omega in [omega_min, omega_max] (throws outside).
+  Eigen::MatrixXcd at(double omega) const;
+  /// H(i omega) by direct flow solves (for checks and off-table frequencies).
+  Eigen::MatrixXcd evaluate(double omega) const;
+  /// The flow part of the eigenvector: x_f = -(A_ff - i omega)^{-1} A_fs x_s.
+  Eigen::VectorXcd flow_response(double omega, const Eigen::VectorXcd& xs) const;
+
+  double omega_min() const { return nodes_.front(); }
+  double omega_max() const { return nodes_.back(); }
+  const std::vector<double>& nodes() const { return nodes_; }
+  long gmres_iterations() const { return iterations_; }  ///< over every flow solve so far
+  int flow_solves() const { return solves_; }
+
+ private:
+  /// y = (A_ff - i omega)^{-1} (b_re + i b_im) (b_im may be null).
+  void solve(double omega, const double* b_re, const double* b_im, double* y_re, double* y_im) const;
+
+  const AeroelasticSystem& sys_;
+  flow::BlockMatrix J1_, J2_;
+  Eigen::MatrixXd Afs_, dQds_;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> dQdw_;
+  TransferOptions opts_;
+  std::vector<double> nodes_, weights_;  ///< ascending, with the barycentric weights
+  std::vector<Eigen::MatrixXcd> H_;
+  mutable long iterations_ = 0;
+  mutable int solves_ = 0;
+};
+
+struct PkOptions {
+  int max_iters = 60;  ///< secant steps on Im lambda(omega) = omega
+  double tol = 1e-11;  ///< |Im lambda - omega| <= tol max(1, omega)
+  /// After the interpolated crossing: at most this many direct evaluations of H(i omega) (2n
+  /// flow solves each), matching omega by the secant method with H frozen at each, so that the
+  /// start carries no interpolation error (0: keep the interpolated crossing).
+  int refine_evaluations = 4;
+  double refine_tol = 1e-7;  ///< relative frequency mismatch that ends the refinement
+};
+
+struct PkEigenvalue {
+  bool converged = false;
+  std::complex<double> lambda;  ///< an eigenvalue of T(i Im lambda)
+  Eigen::VectorXcd xs;          ///< its structural eigenvector (2n), unit 2-norm
+  std::string message;          ///< why not converged
+};
+
+/// The p-k eigenvalue of the branch through omega_start, T = Js + F H(i omega): the eigenvalue of
+/// T(i omega) with Im > 0 nearest the previous one, with omega matched to its imaginary part by
+/// the secant method.
+PkEigenvalue pk_eigenvalue(const AeroTransfer& H, const Eigen::MatrixXd& Js, const Eigen::MatrixXd& F,
+                           double omega_start, const PkOptions& o = {});
+
+/// Every branch (one per natural frequency) at one parameter value.
+struct PkSweepPoint {
+  double value = 0.0;
+  std::vector<PkEigenvalue> branches;
+  int critical = -1;  ///< converged branch with the largest Re lambda (-1: none converged)
+};
+
+struct PkStart {
+  bool found = false;
+  std::vector<PkSweepPoint> sweep;
+  stability::HopfGuess guess;  ///< when found: mu (p[k]) and omega of the refined crossing
+  int branch = -1;             ///< the crossing branch
+  double interpolated_value = 0.0, interpolated_omega = 0.0;  ///< the crossing before refinement
+  int refine_evaluations = 0;  ///< direct H evaluations the refinement used
+  std::string message;
+};
+
+/// Sweeps p[k] over `values` (in order; k = 0: mu, k = 1: the speed ratio), follows every branch
+/// from the structure's natural frequencies, stops at the first interval where a branch's
+/// Re lambda changes sign, refines the crossing by regula falsi (Illinois) on the p-k eigenvalue
+/// and builds the Hopf guess [x_f; x_s] at w0. `progress` (may be empty) sees each sweep point.
+PkStart pk_hopf_start(const AeroelasticDynamics& dyn, const AeroTransfer& H, const std::vector<double>& w0,
+                      std::vector<double> p, std::size_t k, const std::vector<double>& values,
+                      const PkOptions& o = {}, const std::function<void(const PkSweepPoint&)>& progress = {});
+
+}  // namespace aerohopf::coupling

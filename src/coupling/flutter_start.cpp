@@ -1,0 +1,367 @@
+// The structure-reduced (p-k) start of the aeroelastic Hopf solve: the aerodynamic transfer
+// matrix H(i omega) from complex flow solves (GMRES on the exact second-order A_ff with the
+// shifted first-order block ILU), its Chebyshev interpolation, the p-k eigenvalues and the
+// crossing search.
+#include "aerohopf/coupling/flutter_start.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "aerohopf/core/error.hpp"
+#include "aerohopf/sundials/krylov.hpp"
+#include "flow_shifted_ilu.hpp"
+
+namespace aerohopf::coupling {
+
+namespace {
+
+using Complex = std::complex<double>;
+constexpr double kPi = 3.14159265358979323846;
+
+/// Y = (A - i omega)^{-1} B column by column: GMRES on the real 2N form [[A, omega], [-omega, A]]
+/// with the block ILU of the shifted first-order Jacobian as right preconditioner.
+Eigen::MatrixXcd shifted_flow_solve(const flow::BlockMatrix& A2, const flow::BlockMatrix& A1, double omega,
+                                    const Eigen::MatrixXcd& B, const TransferOptions& o, long& iterations,
+                                    const Eigen::MatrixXcd* guess = nullptr) {
+  const std::size_t n = static_cast<std::size_t>(A2.rows());
+  const detail::FlowShiftedIlu pre(A1, Complex(0.0, omega));
+  sundials::Context ctx;
+  sundials::KrylovOptions ko;
+  ko.restart = o.restart;
+  ko.max_iters = o.max_iters;
+  ko.rel_tol = o.rel_tol;
+  sundials::KrylovSolver gmres(ctx, static_cast<sundials::index>(2 * n), ko);
+  const auto apply = [&](const double* in, double* out) {
+    A2.multiply(in, out);
+    A2.multiply(in + n, out + n);
+    for (std::size_t i = 0; i < n; ++i) {
+      out[i] += omega * in[n + i];
+      out[n + i] -= omega * in[i];
+    }
+  };
+  const auto precond = [&](const double* in, double* out) { pre.solve(in, in + n, out, out + n); };
+  Eigen::MatrixXcd Y(B.rows(), B.cols());
+  std::vector<double> b(2 * n), x(2 * n);
+  for (Eigen::Index c = 0; c < B.cols(); ++c) {
+    for (std::size_t i = 0; i < n; ++i) {
+      b[i] = B(static_cast<Eigen::Index>(i), c).real();
+      b[n + i] = B(static_cast<Eigen::Index>(i), c).imag();
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const Complex g = guess ? (*guess)(static_cast<Eigen::Index>(i), c) : Complex(0.0, 0.0);
+      x[i] = g.real();
+      x[n + i] = g.imag();
+    }
+    sundials::KrylovResult kr = gmres.solve(apply, precond, b.data(), x.data());
+    int its = kr.iterations;
+    // Restarting from the current x (the true residual) refines a solve whose estimate drifted.
+    for (int refine = 0; refine < 3 && !kr.converged && kr.initial_residual > 0.0; ++refine) {
+      const double before = kr.final_residual;
+      kr = gmres.solve(apply, precond, b.data(), x.data());
+      its += kr.iterations;
+      if (!(kr.final_residual < 0.5 * before)) break;
+    }
+    iterations += its;
+    if (!kr.converged && kr.initial_residual > 0.0)
+      fail("flow solve (A_ff - {:.6g}i) y = b (column {}): GMRES({}) reached {:.2e} relative of {:.0e} in {} "
+           "iterations: {}",
+           omega, c, o.restart, kr.final_residual / kr.initial_residual, o.rel_tol, its, kr.message);
+    for (std::size_t i = 0; i < n; ++i) Y(static_cast<Eigen::Index>(i), c) = Complex(x[i], x[n + i]);
+  }
+  return Y;
+}
+
+}  // namespace
+
+AeroTransfer::AeroTransfer(const AeroelasticSystem& sys, const double* w0, double omega_min, double omega_max,
+                           const TransferOptions& o, const Progress& progress)
+    : sys_(sys), opts_(o) {
+  AEROHOPF_CHECK(o.points >= 2, "the aerodynamic transfer table needs at least 2 frequencies, got {}", o.points);
+  AEROHOPF_CHECK(omega_min >= 0.0 && omega_max > omega_min,
+                 "the aerodynamic transfer table needs 0 <= omega_min < omega_max, got [{}, {}]", omega_min, omega_max);
+  J1_ = flow::BlockMatrix(flow::jacobian_pattern(sys.flow(), 1));
+  sys.flow_jacobian(w0, 1, J1_);
+  J2_ = flow::BlockMatrix(flow::jacobian_pattern(sys.flow(), 2));
+  sys.flow_jacobian(w0, 2, J2_);
+  Afs_ = sys.flow_structure_block(w0);
+  dQds_ = sys.force_structure_jacobian(w0);
+  dQdw_ = sys.force_flow_jacobian(w0);
+  // Chebyshev-Lobatto nodes, ascending, and their barycentric weights (-1)^j, halved at the ends.
+  const int N = o.points;
+  for (int j = 0; j < N; ++j) {
+    const double x = -std::cos(kPi * j / (N - 1));
+    nodes_.push_back(omega_min + 0.5 * (x + 1.0) * (omega_max - omega_min));
+    weights_.push_back((j % 2 == 0 ? 1.0 : -1.0) * (j == 0 || j == N - 1 ? 0.5 : 1.0));
+  }
+  nodes_.front() = omega_min;
+  nodes_.back() = omega_max;
+  // Ascending frequencies, each flow solve started from the previous frequency's solution.
+  Eigen::MatrixXcd Y;
+  for (int j = 0; j < N; ++j) {
+    const long before = iterations_;
+    const double w = nodes_[static_cast<std::size_t>(j)];
+    Y = shifted_flow_solve(J2_, J1_, w, Afs_.cast<Complex>(), opts_, iterations_, j > 0 ? &Y : nullptr);
+    solves_ += static_cast<int>(Afs_.cols());
+    H_.push_back(dQds_.cast<Complex>() - dQdw_.cast<Complex>() * Y);
+    if (progress) progress(j, nodes_[static_cast<std::size_t>(j)], static_cast<int>(iterations_ - before));
+  }
+}
+
+Eigen::MatrixXcd AeroTransfer::evaluate(double omega) const {
+  const Eigen::MatrixXcd Y = shifted_flow_solve(J2_, J1_, omega, Afs_.cast<Complex>(), opts_, iterations_);
+  solves_ += static_cast<int>(Afs_.cols());
+  return dQds_.cast<Complex>() - dQdw_.cast<Complex>() * Y;
+}
+
+Eigen::VectorXcd AeroTransfer::flow_response(double omega, const Eigen::VectorXcd& xs) const {
+  AEROHOPF_CHECK(xs.size() == Afs_.cols(), "flow_response: {} structural values given, the system has {}", xs.size(),
+                 Afs_.cols());
+  const Eigen::MatrixXcd b = Afs_.cast<Complex>() * xs;
+  ++solves_;
+  return -shifted_flow_solve(J2_, J1_, omega, b, opts_, iterations_).col(0);
+}
+
+Eigen::MatrixXcd AeroTransfer::at(double omega) const {
+  const double span = omega_max() - omega_min();
+  if (!(omega >= omega_min() - 1e-12 * span && omega <= omega_max() + 1e-12 * span))
+    fail("H(i omega) asked at omega = {:.6g}, outside the tabulated [{:.6g}, {:.6g}]", omega, omega_min(), omega_max());
+  Eigen::MatrixXcd num = Eigen::MatrixXcd::Zero(H_[0].rows(), H_[0].cols());
+  double den = 0.0;
+  for (std::size_t j = 0; j < nodes_.size(); ++j) {
+    const double d = omega - nodes_[j];
+    if (std::abs(d) <= 1e-15 * std::max(1.0, span)) return H_[j];
+    const double c = weights_[j] / d;
+    num += c * H_[j];
+    den += c;
+  }
+  return num / den;
+}
+
+namespace {
+
+/// The eigenvalue of T(i omega) = Js + F H(i omega) with Im > 0 nearest `near` (and its vector).
+bool nearest_eigenvalue(const AeroTransfer& H, const Eigen::MatrixXd& Js, const Eigen::MatrixXd& F, double omega,
+                        Complex near, PkEigenvalue& e) {
+  const Eigen::MatrixXcd T = Js.cast<Complex>() + F.cast<Complex>() * H.at(omega);
+  const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(T, true);
+  if (es.info() != Eigen::Success) {
+    e.message = fmt::format("the {0} x {0} eigenproblem of T(i {1:.6g}) failed", T.rows(), omega);
+    return false;
+  }
+  Eigen::Index best = -1;
+  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
+    const Complex l = es.eigenvalues()[i];
+    if (l.imag() > 0.0 && (best < 0 || std::abs(l - near) < std::abs(es.eigenvalues()[best] - near))) best = i;
+  }
+  if (best < 0) {
+    e.message = fmt::format("T(i {:.6g}) has no eigenvalue with Im > 0", omega);
+    return false;
+  }
+  e.lambda = es.eigenvalues()[best];
+  e.xs = es.eigenvectors().col(best).normalized();
+  return true;
+}
+
+}  // namespace
+
+PkEigenvalue pk_eigenvalue(const AeroTransfer& H, const Eigen::MatrixXd& Js, const Eigen::MatrixXd& F,
+                           double omega_start, const PkOptions& o) {
+  PkEigenvalue e;
+  const auto in_range = [&](double w) {
+    if (w >= H.omega_min() && w <= H.omega_max()) return true;
+    e.message = fmt::format("the branch leaves the tabulated frequencies [{:.6g}, {:.6g}] (omega = {:.6g}); widen them",
+                            H.omega_min(), H.omega_max(), w);
+    return false;
+  };
+  double w0 = std::clamp(omega_start, H.omega_min(), H.omega_max());
+  if (!nearest_eigenvalue(H, Js, F, w0, Complex(0.0, omega_start), e)) return e;
+  double f0 = e.lambda.imag() - w0;
+  const auto done = [&](double f, double w) { return std::abs(f) <= o.tol * std::max(1.0, w); };
+  if (done(f0, w0)) {
+    e.converged = true;
+    return e;
+  }
+  double w1 = e.lambda.imag();  // one fixed-point step, then secant
+  for (int it = 0; it < o.max_iters; ++it) {
+    if (!in_range(w1)) return e;
+    if (!nearest_eigenvalue(H, Js, F, w1, e.lambda, e)) return e;
+    const double f1 = e.lambda.imag() - w1;
+    if (done(f1, w1)) {
+      e.converged = true;
+      e.message.clear();
+      return e;
+    }
+    const double w2 = f1 != f0 ? w1 - f1 * (w1 - w0) / (f1 - f0) : e.lambda.imag();
+    w0 = w1;
+    f0 = f1;
+    w1 = w2;
+  }
+  e.message = fmt::format("the frequency did not match in {} secant steps (Im lambda - omega = {:.2e} at omega = {:.6g})",
+                          o.max_iters, e.lambda.imag() - w0, w0);
+  return e;
+}
+
+namespace {
+
+/// With H frozen at `Hs`: the parameter x (from x) at which the eigenvalue of
+/// T(x) = Js(r) + F(mu) Hs nearest e.lambda has Re = 0, by the secant method.
+bool frozen_crossing(const AeroelasticDynamics& dyn, const Eigen::MatrixXcd& Hs, std::vector<double> p,
+                     std::size_t k, double& x, PkEigenvalue& e) {
+  const auto& model = dyn.system().model();
+  const auto eig_at = [&](double v) {
+    p[k] = v;
+    const Eigen::MatrixXd Js = dyn.structure_state_jacobian(AeroelasticDynamics::speed_ratio(p));
+    const Eigen::MatrixXcd T = Js.cast<Complex>() + model.force_jacobian(p[0]).cast<Complex>() * Hs;
+    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(T, true);
+    Eigen::Index best = 0;
+    for (Eigen::Index i = 1; i < es.eigenvalues().size(); ++i)
+      if (std::abs(es.eigenvalues()[i] - e.lambda) < std::abs(es.eigenvalues()[best] - e.lambda)) best = i;
+    e.lambda = es.eigenvalues()[best];
+    e.xs = es.eigenvectors().col(best).normalized();
+    return e.lambda.real();
+  };
+  double x0 = x, f0 = eig_at(x0), x1 = x * (1.0 + 1e-3), f1 = eig_at(x1);
+  for (int it = 0; it < 60; ++it) {
+    if (f1 == f0) break;
+    const double x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
+    if (!(x2 > 0.0)) return false;
+    x0 = x1;
+    f0 = f1;
+    x1 = x2;
+    f1 = eig_at(x1);
+    if (std::abs(f1) <= 1e-14 * std::max(1.0, std::abs(e.lambda)) || std::abs(x1 - x0) <= 1e-14 * std::abs(x1)) break;
+  }
+  x = x1;
+  return std::abs(f1) <= 1e-9 * std::max(1.0, std::abs(e.lambda));
+}
+
+/// Removes the interpolation error from the crossing (x, e): the secant method on
+/// g(omega) = Im lambda - omega, each g from H(i omega) evaluated directly and frozen.
+void refine_crossing(const AeroelasticDynamics& dyn, const AeroTransfer& H, const std::vector<double>& p,
+                     std::size_t k, const PkOptions& o, double& x, PkEigenvalue& e, int& evaluations) {
+  double w0 = e.lambda.imag(), g0 = 0.0, w1 = w0;
+  double x_best = x;
+  PkEigenvalue e_best = e;
+  for (evaluations = 0; evaluations < o.refine_evaluations;) {
+    PkEigenvalue trial = e_best;
+    double xt = x_best;
+    const Eigen::MatrixXcd Hs = H.evaluate(w1);
+    ++evaluations;
+    if (!frozen_crossing(dyn, Hs, p, k, xt, trial)) return;  // keep the last good crossing
+    const double g1 = trial.lambda.imag() - w1;
+    x_best = xt;
+    e_best = trial;
+    x = xt;
+    e = trial;
+    if (std::abs(g1) <= o.refine_tol * w1) return;
+    const double w2 = evaluations == 1 || g1 == g0 ? trial.lambda.imag() : w1 - g1 * (w1 - w0) / (g1 - g0);
+    w0 = w1;
+    g0 = g1;
+    w1 = w2;
+  }
+}
+
+}  // namespace
+
+PkStart pk_hopf_start(const AeroelasticDynamics& dyn, const AeroTransfer& H, const std::vector<double>& w0,
+                      std::vector<double> p, std::size_t k, const std::vector<double>& values, const PkOptions& o,
+                      const std::function<void(const PkSweepPoint&)>& progress) {
+  AEROHOPF_CHECK(values.size() >= 2, "a p-k sweep needs at least two parameter values, got {}", values.size());
+  AEROHOPF_CHECK(k < p.size(), "parameter index {} out of range ({} parameters)", k, p.size());
+  AEROHOPF_CHECK(w0.size() == dyn.size(), "pk_hopf_start: w0 has {} values, the system {}", w0.size(), dyn.size());
+  const auto& model = dyn.system().model();
+  const Eigen::VectorXd wn = model.natural_frequencies();
+  const auto at = [&](double v, const std::vector<double>& starts) {
+    p[k] = v;
+    const double r = AeroelasticDynamics::speed_ratio(p);
+    const Eigen::MatrixXd Js = dyn.structure_state_jacobian(r), F = model.force_jacobian(p[0]);
+    PkSweepPoint pt;
+    pt.value = v;
+    for (std::size_t b = 0; b < starts.size(); ++b) {
+      pt.branches.push_back(pk_eigenvalue(H, Js, F, starts[b], o));
+      const auto& e = pt.branches.back();
+      if (e.converged && (pt.critical < 0 || e.lambda.real() > pt.branches[static_cast<std::size_t>(pt.critical)].lambda.real()))
+        pt.critical = static_cast<int>(b);
+    }
+    return pt;
+  };
+  PkStart out;
+  std::vector<double> starts;
+  for (Eigen::Index b = 0; b < wn.size(); ++b)
+    if (wn[b] > 0.0) starts.push_back(wn[b] / AeroelasticDynamics::speed_ratio(p));
+  AEROHOPF_CHECK(!starts.empty(), "pk_hopf_start: the structure has no oscillatory mode");
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    out.sweep.push_back(at(values[i], starts));
+    const PkSweepPoint& pt = out.sweep.back();
+    if (progress) progress(pt);
+    for (std::size_t b = 0; b < starts.size(); ++b)
+      if (pt.branches[b].converged) starts[b] = pt.branches[b].lambda.imag();
+    if (i == 0) continue;
+    // The first branch to change sign in this interval (either way).
+    const PkSweepPoint& prev = out.sweep[i - 1];
+    double t_first = 2.0;
+    for (std::size_t b = 0; b < starts.size(); ++b) {
+      const auto &e0 = prev.branches[b], &e1 = pt.branches[b];
+      if (!e0.converged || !e1.converged || (e0.lambda.real() < 0.0) == (e1.lambda.real() < 0.0)) continue;
+      const double t = -e0.lambda.real() / (e1.lambda.real() - e0.lambda.real());
+      if (t < t_first) {
+        t_first = t;
+        out.branch = static_cast<int>(b);
+      }
+    }
+    if (out.branch < 0) continue;
+    // Illinois regula falsi on Re lambda(v) of that branch.
+    const std::size_t b = static_cast<std::size_t>(out.branch);
+    double x0 = prev.value, f0 = prev.branches[b].lambda.real(), x1 = pt.value, f1 = pt.branches[b].lambda.real();
+    double omega = t_first < 0.5 ? prev.branches[b].lambda.imag() : pt.branches[b].lambda.imag();
+    PkEigenvalue e = t_first < 0.5 ? prev.branches[b] : pt.branches[b];
+    double x = t_first < 0.5 ? x0 : x1;
+    for (int it = 0; it < 100 && std::abs(e.lambda.real()) > 1e-13 && std::abs(x1 - x0) > 1e-13 * std::abs(x1); ++it) {
+      x = x1 - f1 * (x1 - x0) / (f1 - f0);
+      p[k] = x;
+      const double r = AeroelasticDynamics::speed_ratio(p);
+      e = pk_eigenvalue(H, dyn.structure_state_jacobian(r), model.force_jacobian(p[0]), omega, o);
+      if (!e.converged) {
+        out.message = fmt::format("refining the crossing of branch {} at {} = {:.8g}: {}", b + 1,
+                                  dyn.param_name(k), x, e.message);
+        return out;
+      }
+      omega = e.lambda.imag();
+      const double f = e.lambda.real();
+      if ((f < 0.0) != (f1 < 0.0)) {
+        x0 = x1;
+        f0 = f1;
+      } else {
+        f0 *= 0.5;
+      }
+      x1 = x;
+      f1 = f;
+    }
+    out.interpolated_value = x;
+    out.interpolated_omega = e.lambda.imag();
+    if (o.refine_evaluations > 0) refine_crossing(dyn, H, p, k, o, x, e, out.refine_evaluations);
+    // The Hopf guess: [x_f; x_s] with the flow's response to the structural eigenvector.
+    const Eigen::VectorXcd xf = H.flow_response(e.lambda.imag(), e.xs);
+    stability::RitzPair pair;
+    pair.value = e.lambda;
+    pair.vector.resize(static_cast<Eigen::Index>(dyn.size()));
+    pair.vector << xf, e.xs;
+    pair.vector.normalize();
+    out.guess = stability::make_hopf_guess(pair, w0, x);
+    out.found = true;
+    return out;
+  }
+  const auto crit = [&](const PkSweepPoint& pt) {
+    return pt.critical < 0 ? std::string("none converged")
+                           : fmt::format("{:.3e}", pt.branches[static_cast<std::size_t>(pt.critical)].lambda.real());
+  };
+  out.message = fmt::format("no branch's Re lambda changes sign for {} in [{:.6g}, {:.6g}] (critical Re lambda from "
+                            "{} to {}); widen the sweep",
+                            dyn.param_name(k), values.front(), values.back(), crit(out.sweep.front()),
+                            crit(out.sweep.back()));
+  return out;
+}
+
+}  // namespace aerohopf::coupling

@@ -1,0 +1,118 @@
+// The structure-reduced (p-k) start on the CFD pitch-plunge aerofoil (NACA 64A010 slab, Isogai
+// case A, M 0.7): the interpolated aerodynamic transfer matrix against direct flow solves (with
+// its observed convergence in the number of frequencies), and the p-k crossing against the Hopf
+// point of the whole coupled system, at which the reduced structural eigenproblem with H
+// evaluated directly must have the eigenvalue i omega exactly.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdio>
+
+#include "aerohopf/coupling/aeroelastic_builders.hpp"
+#include "aerohopf/coupling/flutter_start.hpp"
+#include "aerohopf/flow/steady_solver.hpp"
+#include "aerohopf/grid/generators.hpp"
+
+using namespace aerohopf;
+
+namespace {
+
+struct Slab {
+  std::unique_ptr<coupling::AeroelasticSystem> sys;
+  std::vector<double> w0;
+  double mu = 0.0;
+};
+
+Slab isogai_slab() {
+  grid::AerofoilSlabParams gp;
+  gp.section = "naca64a010";
+  gp.o.n_around = 33;
+  gp.o.n_normal = 17;
+  flow::FlowOptions fo;
+  fo.mach = 0.7;
+  const structure::PitchPlungeParams pp = structure::isogai_case_a(8.0);
+  Slab s;
+  s.sys = std::make_unique<coupling::AeroelasticSystem>(
+      coupling::make_pitch_plunge_system(grid::make_aerofoil_slab(gp), fo, pp, gp.span_width));
+  flow::EulerSystem flow = s.sys->flow();
+  std::vector<double> wf(flow.size());
+  flow.set_free_stream(wf.data());
+  EXPECT_TRUE(flow::solve_steady(flow, wf, flow::SteadyOptions{}, {}).converged);
+  s.w0 = s.sys->rest_state(&wf);
+  s.mu = structure::pitch_plunge_mu(pp);
+  return s;
+}
+
+double relative_error(const Eigen::MatrixXcd& a, const Eigen::MatrixXcd& b) { return (a - b).norm() / b.norm(); }
+
+}  // namespace
+
+TEST(FlutterStart, TransferInterpolationConvergesToDirectSolves) {
+  const Slab s = isogai_slab();
+  coupling::TransferOptions o9, o17;
+  o9.points = 9;
+  o17.points = 17;
+  const double wmax = 0.6;
+  const coupling::AeroTransfer h9(*s.sys, s.w0.data(), 0.0, wmax, o9), h17(*s.sys, s.w0.data(), 0.0, wmax, o17);
+  // Off-node frequencies, among them the structural range around 0.25.
+  double e9 = 0.0, e17 = 0.0;
+  for (double w : {0.037, 0.2, 0.2437, 0.41}) {
+    const Eigen::MatrixXcd direct = h17.evaluate(w);
+    e9 = std::max(e9, relative_error(h9.at(w), direct));
+    e17 = std::max(e17, relative_error(h17.at(w), direct));
+  }
+  std::printf("[ H(iw) ] max relative interpolation error: 9 points %.3e, 17 points %.3e\n", e9, e17);
+  // At a node the table is the direct value (to the GMRES tolerance).
+  EXPECT_LT(relative_error(h17.at(h17.nodes()[5]), h17.evaluate(h17.nodes()[5])), 1e-7);
+  // Chebyshev interpolation of an analytic function converges with the points; measured 9.4e-3
+  // and 2.0e-3 (the flow's weakly damped eigenvalues near the axis slow it). The table only
+  // starts the Hopf solve, which removes this error.
+  EXPECT_LT(e17, 0.5 * e9);
+  EXPECT_LT(e17, 5e-3);
+  EXPECT_THROW(h9.at(wmax * 1.01), Error);
+}
+
+TEST(FlutterStart, PkCrossingIsTheHopfPointOfTheCoupledSystem) {
+  const Slab s = isogai_slab();
+  const coupling::AeroelasticDynamics dyn(*s.sys);
+  const coupling::AeroTransfer H(*s.sys, s.w0.data(), 0.0, 0.6);
+  std::vector<double> speeds;
+  for (int i = 0; i <= 16; ++i) speeds.push_back(1.0 + 0.0625 * i);
+  const coupling::PkStart st = coupling::pk_hopf_start(dyn, H, s.w0, {s.mu, 1.0}, 1, speeds);
+  ASSERT_TRUE(st.found) << st.message;
+
+  stability::HopfOptions ho;
+  ho.k_mu = 1;
+  ho.preconditioner_level = stability::JacobianLevel::Exact;
+  ho.equilibrium_tol = 1e-7;
+  const stability::HopfResult h = stability::solve_hopf(dyn, {s.mu, 1.0}, st.guess, ho);
+  ASSERT_TRUE(h.converged) << h.message;
+  std::printf("[ p-k    ] crossing r = %.8f, omega = %.8f (interpolated %.8f, %.8f; %d direct evaluations); Hopf "
+              "r = %.8f, omega = %.8f (%ld Newton steps)\n",
+              st.guess.mu, st.guess.omega, st.interpolated_value, st.interpolated_omega, st.refine_evaluations, h.mu,
+              h.omega, h.newton_steps);
+  // The interpolated crossing differs from the Hopf point by the interpolation error of H; the
+  // refined one, with H evaluated directly, only by the flow solves' tolerance.
+  EXPECT_LT(std::abs(st.interpolated_value - h.mu), 0.03 * h.mu);
+  EXPECT_LT(std::abs(st.guess.mu - h.mu), 1e-6 * h.mu);
+  EXPECT_LT(std::abs(st.guess.omega - h.omega), 1e-6 * h.omega);
+  EXPECT_LE(h.newton_steps, 4);
+
+  // At the Hopf point, T(i omega) = J_s(r) + F(mu) H(i omega) with H from direct flow solves has
+  // the eigenvalue i omega: the reduction is exact on the imaginary axis.
+  const Eigen::MatrixXd Js = dyn.structure_state_jacobian(h.mu), F = s.sys->model().force_jacobian(s.mu);
+  const Eigen::MatrixXcd T = Js.cast<std::complex<double>>() + F.cast<std::complex<double>>() * H.evaluate(h.omega);
+  const Eigen::VectorXcd ev = Eigen::ComplexEigenSolver<Eigen::MatrixXcd>(T, false).eigenvalues();
+  double nearest = 1e300;
+  for (const auto& l : ev) nearest = std::min(nearest, std::abs(l - std::complex<double>(0.0, h.omega)));
+  std::printf("[ p-k    ] |lambda(T(i omega*)) - i omega*| = %.3e\n", nearest);
+  EXPECT_LT(nearest, 1e-6 * h.omega);
+  // And the Hopf eigenvector's structural part is its eigenvector: the flow part is the
+  // response -(A_ff - i omega)^{-1} A_fs x_s.
+  const std::size_t nf = s.sys->n_flow();
+  Eigen::VectorXcd xs(4), xf(static_cast<Eigen::Index>(nf));
+  for (int i = 0; i < 4; ++i) xs[i] = {h.P1[nf + i], h.P2[nf + i]};
+  for (std::size_t i = 0; i < nf; ++i) xf[static_cast<Eigen::Index>(i)] = {h.P1[i], h.P2[i]};
+  EXPECT_LT((H.flow_response(h.omega, xs) - xf).norm(), 1e-6 * xf.norm());
+}
