@@ -147,7 +147,7 @@ void write_flutter_mode(const std::string& out, const coupling::AeroelasticSyste
 /// shift-invert Arnoldi on the whole system at every sweep value; writes sweep.csv.
 stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,
                              const std::vector<double>& w0, const std::vector<double>& p, std::size_t k,
-                             const std::vector<double>& values, const std::string& out) {
+                             const std::vector<double>& values, const std::string& out, nlohmann::json& info) {
   const char* name = hc.sweep_speed ? "U/U_ref" : "mu";
   const Eigen::VectorXd wn = dyn.system().model().natural_frequencies();
   std::ostringstream sweep;
@@ -163,6 +163,7 @@ stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDyna
         });
     write_text_atomically(out + "/sweep.csv", sweep.str());
     if (!br.found) fail("no Hopf point bracketed: {}", br.message);
+    info = {{"method", "arnoldi"}, {"value", br.guess.mu}, {"omega", br.guess.omega}};
     return br.guess;
   }
   for (Eigen::Index b = 0; b < wn.size(); ++b) sweep << fmt::format(",re_branch{0},im_branch{0}", b + 1);
@@ -198,6 +199,17 @@ stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDyna
                "evaluations; {} flow solves, {} GMRES iterations, {:.1f} s)",
                st.branch + 1, name, st.guess.mu, st.guess.omega, st.interpolated_value, st.interpolated_omega,
                st.refine_evaluations, H.flow_solves(), H.gmres_iterations(), table_clock.seconds());
+  info = {{"method", "pk"},
+          {"branch", st.branch + 1},
+          {"value", st.guess.mu},
+          {"omega", st.guess.omega},
+          {"interpolated_value", st.interpolated_value},
+          {"interpolated_omega", st.interpolated_omega},
+          {"direct_evaluations", st.refine_evaluations},
+          {"transfer_points", hc.transfer.points},
+          {"transfer_omega_max", omega_max},
+          {"flow_solves", H.flow_solves()},
+          {"gmres_iterations", H.gmres_iterations()}};
   return st.guess;
 }
 
@@ -254,7 +266,8 @@ void run_hopf(const CaseArgs& a) {
   std::vector<double> values = sweep_values(hc);
   if (hc.sweep_density)
     for (double& v : values) v = structure::density_ratio(v, modal.length_m, modal.m_ref);
-  const stability::HopfGuess guess = bracket(hc, dyn, w0, p, k, values, out);
+  nlohmann::json start_info;
+  const stability::HopfGuess guess = bracket(hc, dyn, w0, p, k, values, out, start_info);
   const double sweep_s = clock.seconds() - steady_s;
 
   stability::HopfOptions ho;
@@ -307,6 +320,7 @@ void run_hopf(const CaseArgs& a) {
   j["newton_steps"] = h.newton_steps;
   j["linear_iterations"] = h.linear_iterations;
   j["residual_norm"] = h.residual_history.empty() ? 0.0 : h.residual_history.back();
+  j["start"] = start_info;  // the eigen start's crossing (value: the swept parameter, mu or U/U_ref)
   j["steady_s"] = steady_s;
   j["sweep_s"] = sweep_s;
   j["hopf_s"] = hopf_s;

@@ -56,18 +56,29 @@ Eigen::MatrixXcd shifted_flow_solve(const flow::BlockMatrix& A2, const flow::Blo
     }
     sundials::KrylovResult kr = gmres.solve(apply, precond, b.data(), x.data());
     int its = kr.iterations;
-    // Restarting from the current x (the true residual) refines a solve whose estimate drifted.
+    // Restarting from the current x (the true residual) refines a solve whose estimate drifted;
+    // one that stagnated is continued with twice the Krylov dimension.
     for (int refine = 0; refine < 3 && !kr.converged && kr.initial_residual > 0.0; ++refine) {
       const double before = kr.final_residual;
       kr = gmres.solve(apply, precond, b.data(), x.data());
       its += kr.iterations;
       if (!(kr.final_residual < 0.5 * before)) break;
     }
+    if (!kr.converged && kr.initial_residual > 0.0) {
+      sundials::KrylovOptions wide = ko;
+      wide.restart = 2 * ko.restart;
+      sundials::KrylovSolver gmres2(ctx, static_cast<sundials::index>(2 * n), wide);
+      kr = gmres2.solve(apply, precond, b.data(), x.data());
+      its += kr.iterations;
+    }
     iterations += its;
-    if (!kr.converged && kr.initial_residual > 0.0)
-      fail("flow solve (A_ff - {:.6g}i) y = b (column {}): GMRES({}) reached {:.2e} relative of {:.0e} in {} "
-           "iterations: {}",
-           omega, c, o.restart, kr.final_residual / kr.initial_residual, o.rel_tol, its, kr.message);
+    if (!kr.converged && kr.initial_residual > 0.0) {
+      double bn = 0.0;
+      for (double v : b) bn += v * v;
+      fail("flow solve (A_ff - {:.6g}i) y = b (column {}): GMRES({} then {}) reached {:.2e} of ||b||, asked {:.0e}, in "
+           "{} iterations: {}",
+           omega, c, o.restart, 2 * o.restart, kr.final_residual / std::sqrt(bn), o.rel_tol, its, kr.message);
+    }
     for (std::size_t i = 0; i < n; ++i) Y(static_cast<Eigen::Index>(i), c) = Complex(x[i], x[n + i]);
   }
   return Y;
@@ -357,8 +368,8 @@ PkStart pk_hopf_start(const AeroelasticDynamics& dyn, const AeroTransfer& H, con
     return pt.critical < 0 ? std::string("none converged")
                            : fmt::format("{:.3e}", pt.branches[static_cast<std::size_t>(pt.critical)].lambda.real());
   };
-  out.message = fmt::format("no branch's Re lambda changes sign for {} in [{:.6g}, {:.6g}] (critical Re lambda from "
-                            "{} to {}); widen the sweep",
+  out.message = fmt::format("the critical eigenvalue does not cross the imaginary axis: no branch's Re lambda changes "
+                            "sign for {} in [{:.6g}, {:.6g}] (critical Re lambda from {} to {}); widen the sweep",
                             dyn.param_name(k), values.front(), values.back(), crit(out.sweep.front()),
                             crit(out.sweep.back()));
   return out;

@@ -20,10 +20,15 @@ const std::string kSmall = " --set grid.n_around=33 --set grid.n_normal=17";
 
 }  // namespace
 
+// The Arnoldi start: its sweep is of exact eigenvalues, so the Hopf point lies inside its bracket.
 TEST(CliHopf, IsogaiCaseWritesTheHopfPointInsideTheBracket) {
   const std::string dir = scratch_dir("cli_hopf");
   std::string out;
-  ASSERT_EQ(run_cli("hopf " + source_path("examples/isogai/isogai.toml") + " --out " + dir + kSmall, &out), 0) << out;
+  ASSERT_EQ(run_cli("hopf " + source_path("examples/isogai/isogai.toml") + " --out " + dir + kSmall +
+                        " --set hopf.start=arnoldi",
+                    &out),
+            0)
+      << out;
   std::ifstream in(dir + "/hopf.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   for (const char* key : {"converged", "mach", "mu", "omega", "fsi", "freq_ratio", "newton_steps", "linear_iterations",

@@ -25,8 +25,8 @@
 namespace aerohopf::coupling {
 
 struct TransferOptions {
-  int points = 17;  ///< Chebyshev-Lobatto frequencies on [omega_min, omega_max]
-  int restart = 30;        ///< GMRES(m) on the real 2N form of (A_ff - i omega) y = b
+  int points = 17;   ///< Chebyshev-Lobatto frequencies on [omega_min, omega_max]
+  int restart = 40;  ///< GMRES(m) on the real 2N form of (A_ff - i omega) y = b (2m if it stagnates)
   int max_iters = 2000;
   double rel_tol = 1e-9;
 };
