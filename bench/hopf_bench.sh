@@ -1,26 +1,40 @@
 #!/usr/bin/env bash
-# Hopf benchmark on the CFD pitch-plunge aerofoil (examples/isogai) on two slabs: the times of
-# the steady solve, the eigenvalue sweep and the Hopf solve (and their ratio), Newton steps,
-# GMRES per step and peak memory, as JSON in bench/results/hopf_isogai.json.
-# (Issue 5's AGARD coarse benchmark needs the faster eigen start; see the issue notes.)
-# Usage: bench/hopf_bench.sh [build dir]
+# Hopf benchmark (issue 5). AGARD 445.6 at M 0.96 (examples/agard445, `coarse` by default, or
+# the presets given) and the CFD pitch-plunge aerofoil (examples/isogai) on two slabs, each in one
+# run: the times of the steady solve, the eigen start (p-k transfer table and sweep) and the Hopf
+# solve, the ratio Hopf / steady, Newton steps, GMRES per Newton step and peak memory per grid
+# point, as JSON in bench/results/hopf_agard.json and bench/results/hopf_isogai.json.
+# Usage: bench/hopf_bench.sh [build dir] [AGARD presets...]   (e.g. build/release tiny coarse)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
+shift || true
+presets=("$@")
+[ ${#presets[@]} -gt 0 ] || presets=(coarse)
 cmake --build "$build" --target aerohopf > /dev/null
 mkdir -p bench/results out
+for p in "${presets[@]}"; do
+  "$build/src/aerohopf" -q hopf examples/agard445/agard445.toml --out "out/bench_hopf_agard_$p" --set grid.preset=$p
+done
 for g in "33 17" "65 33"; do
   set -- $g
   "$build/src/aerohopf" -q hopf examples/isogai/isogai.toml --out "out/bench_hopf_$1x$2" \
     --set grid.n_around=$1 --set grid.n_normal=$2
 done
-python3 - <<'PY'
-import json
-out = {}
+PRESETS="${presets[*]}" python3 - <<'PY'
+import json, os
+keys = ("fsi", "freq_ratio", "newton_steps", "linear_iterations", "gmres_per_newton_step", "steady_s", "sweep_s",
+        "hopf_s", "hopf_over_steady", "wall_s", "peak_rss_mb", "peak_bytes_per_point", "grid_points", "start")
+agard = {}
+for p in os.environ["PRESETS"].split():
+    h = json.load(open(f"out/bench_hopf_agard_{p}/hopf.json"))
+    agard[p] = {k: h[k] for k in keys + ("mu", "rho_inf", "omega", "freq_hz")}
+    agard[p]["start_over_steady"] = h["sweep_s"] / h["steady_s"]
+json.dump(agard, open("bench/results/hopf_agard.json", "w"), indent=2)
+iso = {}
 for g in ("33x17", "65x33"):
     h = json.load(open(f"out/bench_hopf_{g}/hopf.json"))
-    out[g] = {k: h[k] for k in ("fsi", "freq_ratio", "u_star", "newton_steps", "linear_iterations", "steady_s",
-                                "sweep_s", "hopf_s", "hopf_over_steady", "wall_s", "peak_rss_mb")}
-json.dump(out, open("bench/results/hopf_isogai.json", "w"), indent=2)
-print(json.dumps(out, indent=2))
+    iso[g] = {k: h[k] for k in keys + ("u_star",)}
+json.dump(iso, open("bench/results/hopf_isogai.json", "w"), indent=2)
+print(json.dumps({"agard": agard, "isogai": iso}, indent=2))
 PY

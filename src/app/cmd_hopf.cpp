@@ -46,6 +46,7 @@ struct HopfCase {
   stability::EigenOptions eig;
   std::string preconditioner = "auto";
   int krylov_dim = 40, max_restarts = 4;  // the Newton steps' GMRES
+  bool first_order_start = false;
   double tol = 1e-10;
 };
 
@@ -78,6 +79,7 @@ HopfCase read_hopf_case(const CaseFile& cf) {
   h.transfer.points = hs.get_int("transfer_points", h.transfer.points, 3, 200);
   h.omega_max = hs.get_double("transfer_omega_max", 0.0, 0.0, 1e6);
   h.preconditioner = hs.get_choice("preconditioner", "auto", {"auto", "exact", "approximate"});
+  h.first_order_start = hs.get_bool("first_order_start", false);
   h.krylov_dim = hs.get_int("krylov_dim", h.krylov_dim, 5, 1000);
   h.max_restarts = hs.get_int("krylov_restarts", h.max_restarts, 0, 100);
   h.eig.krylov_dim = hs.get_int("eigen_krylov_dim", 30, 4, 500);
@@ -287,7 +289,23 @@ void run_hopf(const CaseArgs& a) {
   const bool exact = hc.preconditioner == "exact" || (hc.preconditioner == "auto" && sys->size() <= 5000);
   ho.preconditioner_level = exact ? stability::JacobianLevel::Exact : stability::JacobianLevel::Approximate;
   Stopwatch hopf_clock;
-  const stability::HopfResult h = stability::solve_hopf(dyn, p, guess, ho);
+  stability::HopfGuess start = guess;
+  nlohmann::json first_order;
+  if (hc.first_order_start) {  // the paper's switching: the first-order scheme's Hopf point first
+    coupling::ShiftedSolveOptions fo;
+    fo.product = coupling::CoupledProduct::FirstOrder;
+    const coupling::AeroelasticDynamics dyn1(*sys, fo);
+    const stability::HopfResult h1 = stability::solve_hopf(dyn1, p, guess, ho);
+    if (!h1.converged) fail("the first-order Hopf solve (hopf.first_order_start) did not converge: {}", h1.message);
+    spdlog::info("first-order Hopf point: {} = {:.8g}, omega = {:.8g} ({} Newton steps); switching to second order",
+                 hc.sweep_speed ? "U/U_ref" : "mu", h1.mu, h1.omega, h1.newton_steps);
+    first_order = {{"value", h1.mu}, {"omega", h1.omega}, {"newton_steps", h1.newton_steps}};
+    start.P1 = h1.P1;
+    start.P2 = h1.P2;
+    start.mu = h1.mu;
+    start.omega = h1.omega;
+  }
+  const stability::HopfResult h = stability::solve_hopf(dyn, p, start, ho);
   const double hopf_s = hopf_clock.seconds();
   std::ostringstream hist;
   hist << "newton_step,residual,linear_iterations\n";
@@ -320,13 +338,22 @@ void run_hopf(const CaseArgs& a) {
   j["newton_steps"] = h.newton_steps;
   j["linear_iterations"] = h.linear_iterations;
   j["residual_norm"] = h.residual_history.empty() ? 0.0 : h.residual_history.back();
-  j["start"] = start_info;  // the eigen start's crossing (value: the swept parameter, mu or U/U_ref)
+  j["start"] = start_info;
+  if (hc.first_order_start) j["first_order"] = first_order;  // the eigen start's crossing (value: the swept parameter, mu or U/U_ref)
   j["steady_s"] = steady_s;
   j["sweep_s"] = sweep_s;
   j["hopf_s"] = hopf_s;
   j["hopf_over_steady"] = hopf_s / std::max(steady_s, 1e-300);
   j["wall_s"] = clock.seconds();
   j["peak_rss_mb"] = peak_rss_mb();
+  std::size_t points = 0;
+  for (const auto& b : sys->flow().grid().blocks) points += b.point_count();
+  j["grid_points"] = points;
+  j["flow_cells"] = sys->flow().n_cells();
+  j["peak_bytes_per_point"] = j["peak_rss_mb"].get<double>() * 1048576.0 / static_cast<double>(points);
+  long gmres = 0;
+  for (long it : h.linear_iterations) gmres += it;
+  j["gmres_per_newton_step"] = static_cast<double>(gmres) / static_cast<double>(std::max(1L, h.newton_steps));
   if (hc.pitch_plunge) {
     const double u_star = hc.pp.u_star * r, mass_ratio = 1.0 / (3.14159265358979323846 * mu);
     j["u_star"] = u_star;

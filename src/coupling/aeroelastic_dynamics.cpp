@@ -169,8 +169,9 @@ const AeroelasticDynamics::Assembled& AeroelasticDynamics::assembled(const doubl
   if (cache_ && std::equal(w, w + n, cache_->w.begin())) return *cache_;
   auto c = std::make_unique<Assembled>();
   c->w.assign(w, w + n);
-  c->J2 = flow::BlockMatrix(flow::jacobian_pattern(sys_.flow(), 2));
-  sys_.flow_jacobian(w, 2, c->J2);
+  const int order = opts_.product == CoupledProduct::FirstOrder ? 1 : 2;
+  c->J2 = flow::BlockMatrix(flow::jacobian_pattern(sys_.flow(), order));
+  sys_.flow_jacobian(w, order, c->J2);
   c->Afs = sys_.flow_structure_block(w);
   c->dQdw = sys_.force_flow_jacobian(w);
   c->dQds = sys_.force_structure_jacobian(w);

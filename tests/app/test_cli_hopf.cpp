@@ -85,3 +85,24 @@ TEST(CliHopf, BadInputIsAOneLineError) {
   EXPECT_NE(out.find("does not cross"), std::string::npos) << out;
   EXPECT_FALSE(std::ifstream(dir + "/hopf.json").good());
 }
+
+// The paper's first-to-second-order switching reaches the same Hopf point as the direct solve
+// from the p-k start, though the first-order scheme's own Hopf point is far from it (measured
+// U/U_ref 2.358 against 1.4936 on this slab: first-order dissipation).
+TEST(CliHopf, FirstOrderStartSwitchesToTheSameSecondOrderHopfPoint) {
+  const std::string c = "hopf " + source_path("examples/isogai/isogai.toml") + kSmall;
+  const std::string a = scratch_dir("cli_hopf_direct"), b = scratch_dir("cli_hopf_first_order");
+  std::string out;
+  ASSERT_EQ(run_cli(c + " --out " + a, &out), 0) << out;
+  ASSERT_EQ(run_cli(c + " --out " + b + " --set hopf.first_order_start=true", &out), 0) << out;
+  const nlohmann::json ja = nlohmann::json::parse(std::ifstream(a + "/hopf.json"));
+  const nlohmann::json jb = nlohmann::json::parse(std::ifstream(b + "/hopf.json"));
+  const double r = ja["speed_ratio"].get<double>();
+  EXPECT_NEAR(jb["speed_ratio"].get<double>(), r, 1e-8 * r);
+  EXPECT_NEAR(jb["omega"].get<double>(), ja["omega"].get<double>(), 1e-8 * ja["omega"].get<double>());
+  // The first-order point differs by more than the discretisation tolerance: the switch did work.
+  EXPECT_GT(std::abs(jb["first_order"]["value"].get<double>() - r), 0.1 * r);
+  // The p-k start: its refined crossing is the Hopf point (two routes), its interpolated one near.
+  EXPECT_NEAR(ja["start"]["value"].get<double>(), r, 1e-6 * r);
+  EXPECT_NEAR(ja["start"]["interpolated_value"].get<double>(), r, 0.03 * r);
+}

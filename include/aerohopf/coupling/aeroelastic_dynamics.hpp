@@ -15,7 +15,10 @@ namespace aerohopf::coupling {
 /// How A x is formed: from the assembled blocks (exact second-order A_ff, A_fs, dQ/dw_f, dQ/ds,
 /// assembled once per state w and exactly linear in x), or by the central difference of the
 /// whole coupled residual (no storage; for solves whose w changes, like the full Hopf form).
-enum class CoupledProduct { Assembled, MatrixFree };
+/// FirstOrder assembles the first-order A_ff instead: the Jacobian of the first-order scheme,
+/// for the paper's first-to-second-order switching (a cheaper, more diagonally dominant Hopf
+/// problem whose solution starts the exact one).
+enum class CoupledProduct { Assembled, MatrixFree, FirstOrder };
 
 struct ShiftedSolveOptions {
   CoupledProduct product = CoupledProduct::Assembled;
