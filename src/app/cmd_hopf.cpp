@@ -24,6 +24,7 @@
 #include "aerohopf/stability/hopf_bracket.hpp"
 #include "aerohopf/structure/structure_options.hpp"
 #include "commands.hpp"
+#include "plot.hpp"
 
 namespace aerohopf::app {
 
@@ -145,6 +146,20 @@ void write_flutter_mode(const std::string& out, const coupling::AeroelasticSyste
   write_text_atomically(out + "/mode_anim.pvd", pvd.str());
 }
 
+/// sweep.png: Re lambda and Im lambda of every p-k branch against the swept parameter.
+void plot_sweep(const std::string& out, const std::string& xlabel, bool log_x, int branches) {
+  std::string re, im;
+  for (int b = 0; b < branches; ++b) {
+    re += fmt::format("{}'sweep.csv' using 1:{} with linespoints title 'branch {}'", b ? ", " : "", 4 + 2 * b, b + 1);
+    im += fmt::format("{}'sweep.csv' using 1:{} with linespoints title 'branch {}'", b ? ", " : "", 5 + 2 * b, b + 1);
+  }
+  run_gnuplot(out, "sweep",
+              fmt::format("set datafile separator ','\nset key autotitle columnhead\n{3}set multiplot layout 2,1\n"
+                          "set grid\nset xlabel '{0}'\nset ylabel 'Re lambda (damping)'\nplot {1}, 0 with lines lt -1 "
+                          "notitle\nset ylabel 'Im lambda (frequency, U/L)'\nplot {2}\nunset multiplot\n",
+                          xlabel, re, im, log_x ? "set logscale x\n" : ""));
+}
+
 /// The Hopf guess from the parameter sweep, by the structure-reduced p-k start (default) or by
 /// shift-invert Arnoldi on the whole system at every sweep value; writes sweep.csv.
 stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,
@@ -196,6 +211,7 @@ stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDyna
         sweep << "\n";
       });
   write_text_atomically(out + "/sweep.csv", sweep.str());
+  plot_sweep(out, hc.sweep_speed ? "U / U_ref" : "mu", !hc.sweep_speed, static_cast<int>(wn.size()));
   if (!st.found) fail("no Hopf point bracketed: {}", st.message);
   spdlog::info("p-k crossing: branch {}, {} = {:.8g}, omega = {:.8g} (interpolated H: {:.8g}, {:.8g}; {} direct "
                "evaluations; {} flow solves, {} GMRES iterations, {:.1f} s)",

@@ -55,6 +55,14 @@ void HopfOperator::unpack(const std::vector<double>& u, HopfResult& r) const {
   r.omega = u[off_p1_ + 2 * n_ + 1];
 }
 
+void HopfOperator::set_param(std::size_t k, double value) {
+  AEROHOPF_CHECK(k < p_.size() && k != k_, "HopfOperator::set_param: k = {} must be a fixed parameter (< {}, != k_mu = {})",
+                 k, p_.size(), k_);
+  if (p_[k] == value) return;
+  p_[k] = value;
+  lin_valid_ = false;
+}
+
 HopfOperator::State HopfOperator::state(const double* u) {
   State s{full_ ? u : w0_.data(), u + off_p1_, u + off_p1_ + n_, u[off_p1_ + 2 * n_], u[off_p1_ + 2 * n_ + 1]};
   p_[k_] = s.mu;

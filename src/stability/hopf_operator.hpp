@@ -20,6 +20,12 @@ class HopfOperator {
   /// Copies mu, omega, P1, P2 and w out of an unknown vector.
   void unpack(const std::vector<double>& u, HopfResult& r) const;
 
+  /// Sets a fixed parameter p[k] (k != k_mu), e.g. the continuation parameter; the cached
+  /// linearisation is dropped when the value changes. The preconditioner keeps its setup point.
+  void set_param(std::size_t k, double value);
+  /// The current value of p[k] (for k_mu: the mu of the last state seen).
+  double param(std::size_t k) const { return p_.at(k); }
+
   /// f = R_A(u) (Eq. 17-18).
   void residual(const double* u, double* f);
   /// jv = R_A'(u) v (Eq. 19), the (AP)_w and (AP)_mu blocks by central differences of A x.

@@ -1,0 +1,84 @@
+#pragma once
+// Continuation of Hopf points in a second parameter: the curve R_A(w, P1, P2, mu, omega; lambda) = 0
+// of hopf_system.hpp traced in (lambda, mu), e.g. the flutter speed index mu against the Mach
+// number lambda. Pseudo-arclength (Keller) with secant predictor, adaptive steps and folds in
+// lambda followed, or natural-parameter stepping in lambda (re-solve the Hopf point, the paper's way).
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "aerohopf/stability/hopf_system.hpp"
+
+namespace aerohopf::stability {
+
+enum class ContinuationMethod {
+  PseudoArclength,  ///< Keller's arclength constraint in the scaled (lambda, mu, omega); passes folds in lambda
+  Natural           ///< step lambda, solve_hopf from the previous point; stops at a fold in lambda
+};
+
+/// One converged Hopf point of the branch. P = P1 + i P2 is normalised by the q of its corrector
+/// (the previous point's, see ContinuationOptions): q^T P1 = 0, q^T P2 = 1.
+struct HopfBranchPoint {
+  double lambda = 0.0, mu = 0.0, omega = 0.0;
+  std::vector<double> w, P1, P2;  ///< w: the equilibrium (reduced form: the fixed w0)
+  long newton_steps = 0;          ///< of the successful corrector (0 for the start point)
+  long linear_iterations = 0;     ///< Krylov iterations of the successful corrector
+  double ds = 0.0;       ///< the step that reached this point (scaled arclength, or scaled dlambda for Natural)
+  double ds_next = 0.0;  ///< the step the next corrector will try (after adaptation)
+  int cuts = 0;          ///< failed correctors (step halvings) before this point was reached
+  bool fold = false;     ///< d lambda / ds changed sign between the previous step and this one
+  bool landed = false;   ///< lambda was put exactly on lambda_end by a final corrector
+  double wall_s = 0.0;   ///< wall time spent on this point, failed attempts included
+};
+
+struct ContinuationOptions {
+  ContinuationMethod method = ContinuationMethod::PseudoArclength;
+  std::size_t k_mu = 0;      ///< the parameter solved for at each point (hopf.k_mu is ignored)
+  std::size_t k_lambda = 1;  ///< the continuation parameter
+  /// The trace completes when lambda reaches or passes lambda_end (the last point is then put
+  /// on lambda_end exactly when the final corrector converges).
+  double lambda_end = 0.0;
+  /// Sign of d lambda at the start: 0 = towards lambda_end, +1 / -1 = increasing / decreasing
+  /// lambda (e.g. to go away from lambda_end, round a fold, and come back).
+  int direction = 0;
+  /// Steps, in the scaled arclength ds^2 = (dlambda/s_l)^2 + (dmu/s_mu)^2 + (domega/s_om)^2
+  /// (Natural: ds = |dlambda| / s_l). The scales are relative changes: s_c = |c0| at the first
+  /// point, floored at 0.1 max(|lambda0|, |mu0|, |omega0|), unless given in `scale` (> 0).
+  double ds0 = 0.05, ds_min = 1e-6, ds_max = 0.5;
+  double scale[3] = {0.0, 0.0, 0.0};  ///< s_lambda, s_mu, s_omega; 0 = automatic
+  int target_newton_steps = 4;  ///< ds *= clamp(target / steps, 0.5, 2) after each converged point
+  int max_points = 100;         ///< branch length cap, the start (and previous) points included
+  /// Pseudo-arclength: a corrector whose secant turns by more than this from the predictor
+  /// direction (in the scaled (lambda, mu, omega)) jumped, e.g. to another branch; it is rejected.
+  double max_turn_deg = 30.0;
+  HopfOptions hopf;  ///< form, Newton tolerances, preconditioner level, min_omega, equilibrium_tol
+};
+
+struct HopfBranch {
+  std::vector<HopfBranchPoint> points;  ///< previous (or start) points, then the new ones
+  bool completed = false;               ///< lambda_end was reached
+  int step_cuts = 0;                    ///< failed correctors of this call (each halved ds)
+  int folds = 0;                        ///< points of this call with fold = true
+  std::string message;                  ///< why the trace stopped when not completed; else empty
+};
+
+/// Called after every new converged point (progress, checkpoints); returning false stops the trace.
+using BranchCallback = std::function<bool(const HopfBranchPoint&)>;
+
+/// Traces the Hopf branch from a converged Hopf point `start` at p (mu = start.mu, lambda =
+/// p[k_lambda]); p supplies the other parameters. Never throws for a failed step: ds is halved
+/// and the step retried from the last point; below ds_min the trace stops with the reason in
+/// message. Throws aerohopf::Error for bad input (sizes, k_mu == k_lambda, ds_min > ds0, ...).
+HopfBranch trace_hopf_branch(const DynamicalSystem& sys, std::vector<double> p, const HopfResult& start,
+                             const ContinuationOptions& o, const BranchCallback& on_point = {});
+
+/// Continues a branch from its converged points (>= 1; the last two give the secant, the last
+/// one's ds_next the step), e.g. a checkpoint of trace_hopf_branch: given all the points of a
+/// trace and the same options, the continuation is the one the uninterrupted trace would compute.
+/// The automatic scales come from previous.front().
+HopfBranch continue_hopf_branch(const DynamicalSystem& sys, std::vector<double> p,
+                                std::vector<HopfBranchPoint> previous, const ContinuationOptions& o,
+                                const BranchCallback& on_point = {});
+
+}  // namespace aerohopf::stability
