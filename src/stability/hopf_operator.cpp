@@ -56,8 +56,8 @@ void HopfOperator::unpack(const std::vector<double>& u, HopfResult& r) const {
 }
 
 void HopfOperator::set_param(std::size_t k, double value) {
-  AEROHOPF_CHECK(k < p_.size() && k != k_, "HopfOperator::set_param: k = {} must be a fixed parameter (< {}, != k_mu = {})",
-                 k, p_.size(), k_);
+  AEROHOPF_CHECK(k < p_.size() && k != k_,
+                 "HopfOperator::set_param: k = {} must be a fixed parameter (< {}, != k_mu = {})", k, p_.size(), k_);
   if (p_[k] == value) return;
   p_[k] = value;
   lin_valid_ = false;

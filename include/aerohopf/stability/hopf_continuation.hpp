@@ -47,8 +47,8 @@ struct ContinuationOptions {
   /// point, floored at 0.1 max(|lambda0|, |mu0|, |omega0|), unless given in `scale` (> 0).
   double ds0 = 0.05, ds_min = 1e-6, ds_max = 0.5;
   double scale[3] = {0.0, 0.0, 0.0};  ///< s_lambda, s_mu, s_omega; 0 = automatic
-  int target_newton_steps = 4;  ///< ds *= clamp(target / steps, 0.5, 2) after each converged point
-  int max_points = 100;         ///< branch length cap, the start (and previous) points included
+  int target_newton_steps = 4;        ///< ds *= clamp(target / steps, 0.5, 2) after each converged point
+  int max_points = 100;               ///< branch length cap, the start (and previous) points included
   /// Pseudo-arclength: a corrector whose secant turns by more than this from the predictor
   /// direction (in the scaled (lambda, mu, omega)) jumped, e.g. to another branch; it is rejected.
   double max_turn_deg = 30.0;

@@ -1,0 +1,588 @@
+// Hopf-branch continuation. The corrector is Newton-Krylov (KINSOL) on the extended system
+// F(x) = [R_A(u; p_b); a^T (x - x_ref)] with x = (u, p_b): u the HopfOperator unknown with one of
+// (mu, lambda) in its parameter slot, p_b the other, and a the arclength (or a natural, lambda =
+// const) constraint. The preconditioner borders the HopfOperator one by the column dR_A/dp_b.
+// At a fold in lambda, mu does not move the critical eigenvalue, so the HopfOperator with mu as
+// unknown is singular there; the roles of mu and lambda swap when the branch moves more in mu.
+#include "aerohopf/stability/hopf_continuation.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <complex>
+
+#include "aerohopf/core/error.hpp"
+#include "hopf_operator.hpp"
+
+namespace aerohopf::stability {
+
+namespace {
+
+namespace sun = aerohopf::sundials;
+using Point = HopfBranchPoint;
+using Coords = std::array<double, 3>;  // (lambda, mu, omega)
+
+constexpr double fd_step = 6e-6;  // ~ eps^(1/3), as for the other parameter derivatives
+constexpr double pi = 3.14159265358979323846;
+
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  return s;
+}
+
+Coords coords(const Point& pt) { return {pt.lambda, pt.mu, pt.omega}; }
+
+// P <- c P with the complex c that gives q^T P1 = 0, q^T P2 = 1 (the same eigenvector).
+void normalise(const std::vector<double>& q, Point& pt) {
+  const std::complex<double> z(dot(q, pt.P1), dot(q, pt.P2));
+  AEROHOPF_CHECK(std::abs(z) > 0.0, "Hopf continuation: the eigenvector at lambda = {:.6g} is orthogonal to q",
+                 pt.lambda);
+  const std::complex<double> c = std::complex<double>(0.0, 1.0) / z;
+  for (std::size_t i = 0; i < pt.P1.size(); ++i) {
+    const std::complex<double> v = c * std::complex<double>(pt.P1[i], pt.P2[i]);
+    pt.P1[i] = v.real();
+    pt.P2[i] = v.imag();
+  }
+}
+
+// The next corrector's q from the last point, as make_hopf_guess builds it from an eigenvector.
+std::vector<double> fresh_q(const Point& pt) {
+  RitzPair pair;
+  pair.value = std::complex<double>(0.0, pt.omega);
+  pair.vector.resize(static_cast<Eigen::Index>(pt.P1.size()));
+  for (std::size_t i = 0; i < pt.P1.size(); ++i) {
+    pair.vector[static_cast<Eigen::Index>(i)] = std::complex<double>(pt.P1[i], pt.P2[i]);
+  }
+  return make_hopf_guess(pair, pt.w, pt.mu).q;
+}
+
+// a + t (b - a) in every component, both P first normalised by q (so the result is, too).
+Point lerp(Point a, Point b, double t, const std::vector<double>& q) {
+  normalise(q, a);
+  normalise(q, b);
+  const auto mix = [t](double x, double y) { return x + t * (y - x); };
+  using Pair = std::pair<std::vector<double>*, const std::vector<double>*>;
+  for (const Pair& v : std::array<Pair, 3>{Pair{&a.w, &b.w}, Pair{&a.P1, &b.P1}, Pair{&a.P2, &b.P2}}) {
+    for (std::size_t i = 0; i < v.first->size(); ++i) (*v.first)[i] = mix((*v.first)[i], (*v.second)[i]);
+  }
+  a.lambda = mix(a.lambda, b.lambda);
+  a.mu = mix(a.mu, b.mu);
+  a.omega = mix(a.omega, b.omega);
+  return a;
+}
+
+// Which parameter the HopfOperator solves for (its mu slot), and which one borders it.
+struct Roles {
+  std::size_t k_op, k_border;
+  bool swapped;  // k_op = k_lambda
+};
+
+// The extended system on x = (u, p_border) with the constraint row a^T (x - x_ref).
+class Extended {
+ public:
+  Extended(const DynamicalSystem& sys, std::vector<double> p, const Point& pt, const std::vector<double>& q,
+           const ContinuationOptions& o, Roles r)
+      : op_(sys, with_params(std::move(p), pt, o), guess(pt, q, r), op_options(o, r), o.hopf.preconditioner_level),
+        roles_(r),
+        n_(op_.size()) {
+    for (auto* v : {&a_, &xref_, &col_, &zc_, &t_, &f_}) v->assign(n_ + 1, 0.0);
+  }
+  std::size_t size() const { return n_ + 1; }
+  std::size_t index(int c) const {  // of lambda (0), mu (1), omega (2) in x
+    if (c == 2) return n_ - 1;
+    return (c == 0) == roles_.swapped ? n_ - 2 : n_;
+  }
+  std::vector<double> pack(const Point& pt, const std::vector<double>& q) const {
+    std::vector<double> x = op_.pack(guess(pt, q, roles_));
+    x.push_back(roles_.swapped ? pt.mu : pt.lambda);
+    return x;
+  }
+  Point unpack(const std::vector<double>& x) const {
+    HopfResult r;
+    op_.unpack(x, r);
+    Point pt;
+    pt.lambda = x[index(0)];
+    pt.mu = x[index(1)];
+    pt.omega = r.omega;
+    pt.w = std::move(r.w);
+    pt.P1 = std::move(r.P1);
+    pt.P2 = std::move(r.P2);
+    return pt;
+  }
+  /// Constraint sum_c weight_c (x_c - ref_c) over c = lambda, mu, omega.
+  void set_constraint(const Coords& weight, const std::vector<double>& x_ref) {
+    std::fill(a_.begin(), a_.end(), 0.0);
+    for (int c = 0; c < 3; ++c) a_[index(c)] = weight[static_cast<std::size_t>(c)];
+    xref_ = x_ref;
+  }
+  void residual(const double* x, double* f) {
+    op_.set_param(roles_.k_border, x[n_]);
+    op_.residual(x, f);
+    f[n_] = 0.0;
+    for (std::size_t i = 0; i <= n_; ++i) f[n_] += a_[i] * (x[i] - xref_[i]);
+  }
+  void jacobian_times(const double* x, const double* v, double* jv) {
+    border_column(x);
+    op_.set_param(roles_.k_border, x[n_]);
+    op_.jacobian_times(x, v, jv);
+    jv[n_] = 0.0;
+    for (std::size_t i = 0; i < n_; ++i) jv[i] += col_[i] * v[n_];
+    for (std::size_t i = 0; i <= n_; ++i) jv[n_] += a_[i] * v[i];
+  }
+  void setup(const double* x);
+  void precondition(const double* r, double* z);
+  /// M^{-1} dR_A/dp_border at the setup point: u moves by -zc per unit p_border along the branch.
+  const std::vector<double>& border_solution() const { return zc_; }
+
+ private:
+  static std::vector<double> with_params(std::vector<double> p, const Point& pt, const ContinuationOptions& o) {
+    p[o.k_lambda] = pt.lambda;
+    p[o.k_mu] = pt.mu;
+    return p;
+  }
+  static HopfGuess guess(const Point& pt, const std::vector<double>& q, Roles r) {
+    return HopfGuess{pt.w, pt.P1, pt.P2, q, r.swapped ? pt.lambda : pt.mu, pt.omega};
+  }
+  static HopfOptions op_options(const ContinuationOptions& o, Roles r) {
+    HopfOptions h = o.hopf;
+    h.k_mu = r.k_op;
+    return h;
+  }
+  void border_column(const double* x);
+
+  detail::HopfOperator op_;
+  Roles roles_;
+  std::size_t n_;
+  std::vector<double> a_, xref_, col_, col_x_, zc_, t_, f_;
+  double denom_ = 0.0;
+};
+
+// col = dR_A/dp_border at x by central differences, cached on x.
+void Extended::border_column(const double* x) {
+  if (!col_x_.empty() && std::equal(x, x + n_ + 1, col_x_.begin())) return;
+  const double pb = x[n_], h = fd_step * (1.0 + std::abs(pb));
+  op_.set_param(roles_.k_border, pb + h);
+  op_.residual(x, t_.data());
+  op_.set_param(roles_.k_border, pb - h);
+  op_.residual(x, f_.data());
+  op_.set_param(roles_.k_border, pb);
+  for (std::size_t i = 0; i < n_; ++i) col_[i] = (t_[i] - f_[i]) / (2.0 * h);
+  col_x_.assign(x, x + n_ + 1);
+}
+
+void Extended::setup(const double* x) {
+  border_column(x);
+  op_.set_param(roles_.k_border, x[n_]);
+  try {
+    op_.setup(x);
+  } catch (const Error&) {
+    // At an exact Hopf point (the converged start; a predictor on the branch when A does not
+    // depend on the border parameter) A - i omega I is singular. Factored at omega (1 + 1e-7)
+    // it is still a near-exact preconditioner, and the bordered system itself is regular.
+    std::vector<double> xs(x, x + n_ + 1);
+    xs[n_ - 1] += 1e-7 * (1.0 + std::abs(xs[n_ - 1]));
+    op_.setup(xs.data());
+  }
+  op_.precondition(col_.data(), zc_.data());
+  double az = 0.0, mag = std::abs(a_[n_]);
+  for (std::size_t i = 0; i < n_; ++i) {
+    az += a_[i] * zc_[i];
+    mag += std::abs(a_[i] * zc_[i]);
+  }
+  denom_ = a_[n_] - az;
+  if (!(std::abs(denom_) > 1e-12 * mag)) {
+    fail(
+        "Hopf continuation: the bordered preconditioner is singular at lambda = {:.6g}, mu = {:.6g} (the constraint "
+        "row is tangent to the branch: |denominator| = {:.1e})",
+        x[index(0)], x[index(1)], std::abs(denom_));
+  }
+}
+
+// z = [M, col; a_u^T, a_b]^{-1} r by block elimination with z_c = M^{-1} col.
+void Extended::precondition(const double* r, double* z) {
+  op_.precondition(r, z);
+  double az = 0.0;
+  for (std::size_t i = 0; i < n_; ++i) az += a_[i] * z[i];
+  const double db = (r[n_] - az) / denom_;
+  for (std::size_t i = 0; i < n_; ++i) z[i] -= zc_[i] * db;
+  z[n_] = db;
+}
+
+struct Outcome {
+  bool ok = false;
+  Point pt;
+  std::string why;
+};
+
+double equilibrium_residual(const DynamicalSystem& sys, std::vector<double> p, const ContinuationOptions& o,
+                            const Point& pt) {
+  p[o.k_lambda] = pt.lambda;
+  p[o.k_mu] = pt.mu;
+  std::vector<double> f(sys.size());
+  sys.rhs(pt.w.data(), p, f.data());
+  double m = 0.0;
+  for (double v : f) m = std::max(m, std::abs(v));
+  return m;
+}
+
+// The checks of solve_hopf: omega away from 0 (reported positive), reduced form on equilibrium.
+std::string verify(const DynamicalSystem& sys, const std::vector<double>& p, const ContinuationOptions& o, Point& pt) {
+  if (!(std::abs(pt.omega) > o.hopf.min_omega)) {
+    return fmt::format("converged to omega = {:.3g}: a real eigenvalue (a fold or Bogdanov-Takens point)", pt.omega);
+  }
+  if (pt.omega < 0.0) {
+    pt.omega = -pt.omega;
+    for (double& v : pt.P2) v = -v;
+  }
+  if (o.hopf.form == HopfForm::Reduced) {
+    const double e = equilibrium_residual(sys, p, o, pt);
+    if (e > o.hopf.equilibrium_tol) {
+      return fmt::format(
+          "||R(w0)||_inf = {:.2e} > {:.1e} at lambda = {:.6g}, mu = {:.6g}: w0 is not an equilibrium "
+          "there; use HopfForm::Full",
+          e, o.hopf.equilibrium_tol, pt.lambda, pt.mu);
+    }
+  }
+  return {};
+}
+
+NewtonOptions extended_newton(NewtonOptions no, std::size_t n_op) {
+  for (auto* v : {&no.u_scale, &no.f_scale}) {
+    if (v->size() == n_op) v->push_back(1.0);  // the border parameter
+  }
+  return no;
+}
+
+// Newton from x on the extended system; never throws for a failed solve.
+Outcome correct(const DynamicalSystem& sys, const std::vector<double>& p, const ContinuationOptions& o, Extended& ex,
+                std::vector<double> x) {
+  Outcome out;
+  try {
+    NewtonProblem prob;
+    prob.residual = [&](const double* u, double* f) { ex.residual(u, f); };
+    prob.jacobian_times = [&](const double* u, const double* v, double* jv) { ex.jacobian_times(u, v, jv); };
+    prob.setup = [&](const double* u) { ex.setup(u); };
+    prob.precondition = [&](const double*, const double* r, double* z) { ex.precondition(r, z); };
+    sun::Context ctx;
+    const NewtonResult nr = newton_krylov(ctx, x, prob, extended_newton(o.hopf.newton, ex.size() - 1));
+    out.pt = ex.unpack(x);
+    out.pt.newton_steps = nr.iterations;
+    out.pt.linear_iterations = nr.linear_iterations;
+    out.why = nr.converged ? verify(sys, p, o, out.pt) : nr.message;
+    out.ok = nr.converged && out.why.empty();
+  } catch (const Error& e) {
+    out.why = e.what();
+  }
+  return out;
+}
+
+Coords automatic_scales(const Point& pt, const ContinuationOptions& o) {
+  const Coords c = coords(pt);
+  const double m = std::max({std::abs(c[0]), std::abs(c[1]), std::abs(c[2])});
+  Coords s{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    s[i] = o.scale[i] > 0.0 ? o.scale[i] : std::max(std::abs(c[i]), m > 0.0 ? 0.1 * m : 1.0);
+  }
+  return s;
+}
+
+int sign(double v) { return (v > 0.0) - (v < 0.0); }
+
+// The continuation loop and its state: the points so far, the scales, the lambda direction.
+class Tracer {
+ public:
+  Tracer(const DynamicalSystem& sys, std::vector<double> p, const ContinuationOptions& o, const BranchCallback& cb,
+         std::vector<Point> previous)
+      : sys_(sys), p_(std::move(p)), o_(o), cb_(cb), s_(automatic_scales(previous.front(), o)) {
+    br_.points = std::move(previous);
+    const auto& pts = br_.points;
+    const double l0 = pts.front().lambda;
+    dir_ = o.direction != 0 ? o.direction : sign(o.lambda_end - l0);
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+      if (const int d = sign(pts[i].lambda - pts[i - 1].lambda); d != 0) dir_ = d;
+    }
+  }
+  HopfBranch run();
+
+ private:
+  Outcome attempt(double ds);
+  Outcome natural_step(double ds);
+  Outcome first_arclength_step(double ds);
+  Outcome arclength_step(double ds);
+  Point tangent_predictor(const std::vector<double>& q, double dl);
+  Point land(const Point& last, const Point& next, Roles roles);
+  bool crosses_end(const Point& last, const Point& next) const {
+    return last.lambda != o_.lambda_end && (next.lambda - o_.lambda_end) * (last.lambda - o_.lambda_end) <= 0.0;
+  }
+  double clip_dlambda(double dl) const {  // so that a lambda step lands on lambda_end, not past it
+    const double to_end = o_.lambda_end - br_.points.back().lambda;
+    return sign(to_end) == sign(dl) && std::abs(dl) >= std::abs(to_end) ? to_end : dl;
+  }
+  Roles roles(bool swapped) const {
+    return swapped ? Roles{o_.k_lambda, o_.k_mu, true} : Roles{o_.k_mu, o_.k_lambda, false};
+  }
+  bool accept(Point pt, double ds, int cuts, double wall_s);
+
+  const DynamicalSystem& sys_;
+  std::vector<double> p_;
+  const ContinuationOptions& o_;
+  const BranchCallback& cb_;
+  Coords s_;
+  int dir_ = 1;
+  Roles step_roles_{0, 0, false};  // of the last successful arclength corrector
+  HopfBranch br_;
+};
+
+Outcome Tracer::attempt(double ds) {
+  if (o_.method == ContinuationMethod::Natural) return natural_step(ds);
+  return br_.points.size() == 1 ? first_arclength_step(ds) : arclength_step(ds);
+}
+
+// The branch at lambda_last + dl to first order: u moves by -M^{-1} dR_A/dlambda dl (bordered
+// preconditioner at the last point).
+Point Tracer::tangent_predictor(const std::vector<double>& q, double dl) {
+  const Point& last = br_.points.back();
+  Extended ex(sys_, p_, last, q, o_, roles(false));
+  std::vector<double> x = ex.pack(last, q);
+  ex.set_constraint({1.0 / s_[0], 0.0, 0.0}, x);
+  ex.setup(x.data());
+  const std::vector<double>& zc = ex.border_solution();
+  for (std::size_t i = 0; i + 1 < x.size(); ++i) x[i] -= zc[i] * dl;
+  x.back() += dl;
+  return ex.unpack(x);
+}
+
+// The paper's method: lambda += dlambda, solve_hopf from the previous point, extrapolated to the
+// new lambda (secant, or the tangent at the first step) so that the guess is no Hopf point of
+// A(w, p) itself (A - i omega I would be singular there when A does not depend on lambda).
+Outcome Tracer::natural_step(double ds) {
+  const auto& pts = br_.points;
+  const Point& last = pts.back();
+  const std::vector<double> q = fresh_q(last);
+  const double dl = clip_dlambda(dir_ * ds * s_[0]);
+  Point g = last;
+  normalise(q, g);
+  try {
+    if (pts.size() >= 2) {
+      const Point& prev = pts[pts.size() - 2];
+      g = lerp(prev, last, (last.lambda + dl - prev.lambda) / (last.lambda - prev.lambda), q);
+    } else {
+      g = tangent_predictor(q, dl);
+    }
+  } catch (const Error&) {  // keep the previous point as the guess
+  }
+  std::vector<double> p = p_;
+  p[o_.k_lambda] = last.lambda + dl;
+  HopfOptions h = o_.hopf;
+  h.k_mu = o_.k_mu;
+  const HopfResult r = solve_hopf(sys_, p, HopfGuess{g.w, g.P1, g.P2, q, g.mu, g.omega}, h);
+  Outcome out{r.converged, {}, r.message};
+  out.pt.lambda = p[o_.k_lambda];
+  out.pt.mu = r.mu;
+  out.pt.omega = r.omega;
+  out.pt.w = r.w;
+  out.pt.P1 = r.P1;
+  out.pt.P2 = r.P2;
+  out.pt.newton_steps = r.newton_steps;
+  for (long n : r.linear_iterations) out.pt.linear_iterations += n;
+  return out;
+}
+
+// From a single point: the tangent predictor and the natural constraint lambda = lambda0 + dl
+// (no secant yet).
+Outcome Tracer::first_arclength_step(double ds) {
+  const Point& last = br_.points.back();
+  const std::vector<double> q = fresh_q(last);
+  try {
+    const double dl = clip_dlambda(dir_ * ds * s_[0]);
+    const Point pred = tangent_predictor(q, dl);
+    step_roles_ = roles(false);
+    Extended ex(sys_, p_, pred, q, o_, step_roles_);
+    const std::vector<double> x = ex.pack(pred, q);
+    ex.set_constraint({1.0 / s_[0], 0.0, 0.0}, x);
+    return correct(sys_, p_, o_, ex, x);
+  } catch (const Error& e) {
+    return Outcome{false, {}, e.what()};
+  }
+}
+
+// Secant predictor through the last two points, Keller's constraint tau^T (x - x_pred) = 0 in
+// the scaled (lambda, mu, omega), and the turn check against jumps.
+Outcome Tracer::arclength_step(double ds) {
+  const Point& prev = br_.points[br_.points.size() - 2];
+  const Point& last = br_.points.back();
+  const std::vector<double> q = fresh_q(last);
+  const Coords c0 = coords(prev), c1 = coords(last);
+  Coords tau{};
+  double norm = 0.0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    tau[i] = (c1[i] - c0[i]) / s_[i];
+    norm += tau[i] * tau[i];
+  }
+  norm = std::sqrt(norm);
+  if (!(norm > 0.0)) return Outcome{false, {}, "the last two points coincide in (lambda, mu, omega): no secant"};
+  for (double& t : tau) t /= norm;
+  const Point pred = lerp(prev, last, 1.0 + ds / norm, q);
+  try {
+    step_roles_ = roles(std::abs(tau[1]) > std::abs(tau[0]));  // mu moves more: lambda is the Hopf unknown
+    Extended ex(sys_, p_, pred, q, o_, step_roles_);
+    const std::vector<double> x = ex.pack(pred, q);
+    ex.set_constraint({tau[0] / s_[0], tau[1] / s_[1], tau[2] / s_[2]}, x);
+    Outcome out = correct(sys_, p_, o_, ex, x);
+    if (!out.ok) return out;
+    const Coords c2 = coords(out.pt);
+    double along = 0.0, len = 0.0;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double d = (c2[i] - c1[i]) / s_[i];
+      along += tau[i] * d;
+      len += d * d;
+    }
+    len = std::sqrt(len);
+    const double turn = len > 0.0 ? std::acos(std::clamp(along / len, -1.0, 1.0)) * 180.0 / pi : 180.0;
+    if (turn > o_.max_turn_deg) {
+      out.ok = false;
+      out.why = fmt::format("the corrector jumped: its secant turned by {:.1f} deg (> max_turn_deg = {:.1f})", turn,
+                            o_.max_turn_deg);
+    }
+    return out;
+  } catch (const Error& e) {
+    return Outcome{false, {}, e.what()};
+  }
+}
+
+// A final corrector with lambda = lambda_end, from the interpolation between last and next.
+Point Tracer::land(const Point& last, const Point& next, Roles r) {
+  if (next.lambda == o_.lambda_end) return next;
+  try {
+    const std::vector<double> q = fresh_q(last);
+    const Point guess = lerp(last, next, (o_.lambda_end - last.lambda) / (next.lambda - last.lambda), q);
+    Extended ex(sys_, p_, guess, q, o_, r);
+    const std::vector<double> x = ex.pack(guess, q);
+    ex.set_constraint({1.0 / s_[0], 0.0, 0.0}, x);
+    Outcome out = correct(sys_, p_, o_, ex, x);
+    if (!out.ok) return next;
+    out.pt.lambda = o_.lambda_end;  // equal to round-off; make the end point exact
+    out.pt.newton_steps += next.newton_steps;
+    out.pt.linear_iterations += next.linear_iterations;
+    out.pt.landed = true;
+    return out.pt;
+  } catch (const Error&) {
+    return next;  // keep the point past lambda_end
+  }
+}
+
+// Fold flag, landing, step adaptation, callback; returns false when the trace stops.
+bool Tracer::accept(Point pt, double ds, int cuts, double wall_s) {
+  const Point& last = br_.points.back();
+  if (const int d = sign(pt.lambda - last.lambda); d != 0) {
+    pt.fold = d != dir_;
+    dir_ = d;
+  }
+  br_.completed = crosses_end(last, pt);
+  if (br_.completed && o_.method == ContinuationMethod::PseudoArclength) pt = land(last, pt, step_roles_);
+  const double steps = static_cast<double>(std::max(pt.newton_steps, 1L));
+  pt.ds = ds;
+  pt.ds_next = std::clamp(ds * std::clamp(o_.target_newton_steps / steps, 0.5, 2.0), o_.ds_min, o_.ds_max);
+  pt.cuts = cuts;
+  pt.wall_s = wall_s;
+  br_.folds += pt.fold ? 1 : 0;
+  br_.points.push_back(std::move(pt));
+  if (cb_ && !cb_(br_.points.back())) {
+    if (!br_.completed) br_.message = fmt::format("stopped by on_point after {} points", br_.points.size());
+    return false;
+  }
+  return !br_.completed;
+}
+
+HopfBranch Tracer::run() {
+  using clock = std::chrono::steady_clock;
+  const double ds_last = br_.points.back().ds_next;
+  double ds = std::clamp(ds_last > 0.0 ? ds_last : o_.ds0, o_.ds_min, o_.ds_max);
+  while (true) {
+    if (br_.points.size() >= static_cast<std::size_t>(o_.max_points)) {
+      br_.message = fmt::format("max_points = {} reached at lambda = {:.6g} before lambda_end = {:.6g}", o_.max_points,
+                                br_.points.back().lambda, o_.lambda_end);
+      return br_;
+    }
+    const auto t0 = clock::now();
+    int cuts = 0;
+    Outcome out = attempt(ds);
+    while (!out.ok) {
+      ++cuts;
+      ++br_.step_cuts;
+      if (ds * 0.5 < o_.ds_min) {
+        const Point& last = br_.points.back();
+        br_.message = fmt::format(
+            "Hopf continuation stopped at lambda = {:.6g}, mu = {:.6g}: step {:.2e} cannot be halved "
+            "below ds_min = {:.1e}; last failure: {}",
+            last.lambda, last.mu, ds, o_.ds_min, out.why);
+        return br_;
+      }
+      ds *= 0.5;
+      out = attempt(ds);
+    }
+    if (!accept(std::move(out.pt), ds, cuts, std::chrono::duration<double>(clock::now() - t0).count())) return br_;
+    ds = br_.points.back().ds_next;
+  }
+}
+
+void check_input(const DynamicalSystem& sys, const std::vector<double>& p, const std::vector<Point>& prev,
+                 const ContinuationOptions& o) {
+  const std::size_t n = sys.size();
+  AEROHOPF_CHECK(p.size() == sys.n_params(), "Hopf continuation: {} parameters given, the system has {}", p.size(),
+                 sys.n_params());
+  AEROHOPF_CHECK(o.k_mu < p.size() && o.k_lambda < p.size(),
+                 "Hopf continuation: k_mu = {} or k_lambda = {} out of range ({} parameters)", o.k_mu, o.k_lambda,
+                 p.size());
+  AEROHOPF_CHECK(o.k_mu != o.k_lambda, "Hopf continuation: k_mu and k_lambda are both {}", o.k_mu);
+  AEROHOPF_CHECK(o.ds_min > 0.0 && o.ds_min <= o.ds0 && o.ds0 <= o.ds_max,
+                 "Hopf continuation: need 0 < ds_min <= ds0 <= ds_max, got {}, {}, {}", o.ds_min, o.ds0, o.ds_max);
+  AEROHOPF_CHECK(o.target_newton_steps >= 1 && o.max_points >= 2,
+                 "Hopf continuation: target_newton_steps = {} and max_points = {} must be >= 1 and >= 2",
+                 o.target_newton_steps, o.max_points);
+  AEROHOPF_CHECK(o.direction >= -1 && o.direction <= 1, "Hopf continuation: direction = {} must be -1, 0 or +1",
+                 o.direction);
+  AEROHOPF_CHECK(o.max_turn_deg > 0.0 && o.max_turn_deg < 90.0, "Hopf continuation: max_turn_deg = {} not in (0, 90)",
+                 o.max_turn_deg);
+  AEROHOPF_CHECK(std::isfinite(o.lambda_end), "Hopf continuation: lambda_end is not finite");
+  AEROHOPF_CHECK(!prev.empty(), "Hopf continuation: no previous point to continue from");
+  AEROHOPF_CHECK(o.direction != 0 || o.lambda_end != prev.front().lambda,
+                 "Hopf continuation: lambda_end = {} is the start lambda; set direction = +1 or -1", o.lambda_end);
+  for (const Point& pt : prev) {
+    AEROHOPF_CHECK(pt.w.size() == n && pt.P1.size() == n && pt.P2.size() == n,
+                   "Hopf continuation: point at lambda = {} has w {}, P1 {}, P2 {} entries, the state has {}",
+                   pt.lambda, pt.w.size(), pt.P1.size(), pt.P2.size(), n);
+    AEROHOPF_CHECK(pt.omega > 0.0, "Hopf continuation: point at lambda = {} has omega = {} (need > 0)", pt.lambda,
+                   pt.omega);
+  }
+}
+
+}  // namespace
+
+HopfBranch continue_hopf_branch(const DynamicalSystem& sys, std::vector<double> p,
+                                std::vector<HopfBranchPoint> previous, const ContinuationOptions& o,
+                                const BranchCallback& on_point) {
+  check_input(sys, p, previous, o);
+  return Tracer(sys, std::move(p), o, on_point, std::move(previous)).run();
+}
+
+HopfBranch trace_hopf_branch(const DynamicalSystem& sys, std::vector<double> p, const HopfResult& start,
+                             const ContinuationOptions& o, const BranchCallback& on_point) {
+  AEROHOPF_CHECK(start.converged, "trace_hopf_branch: the start is not a converged Hopf point ({})", start.message);
+  AEROHOPF_CHECK(o.k_lambda < p.size(), "trace_hopf_branch: k_lambda = {} out of range ({} parameters)", o.k_lambda,
+                 p.size());
+  HopfBranchPoint pt;
+  pt.lambda = p[o.k_lambda];
+  pt.mu = start.mu;
+  pt.omega = start.omega;
+  pt.w = start.w;
+  pt.P1 = start.P1;
+  pt.P2 = start.P2;
+  pt.ds_next = o.ds0;
+  return continue_hopf_branch(sys, std::move(p), {std::move(pt)}, o, on_point);
+}
+
+}  // namespace aerohopf::stability
