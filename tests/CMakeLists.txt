@@ -17,7 +17,12 @@ function(aerohopf_test name label)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   aerohopf_warnings(${name})
   add_dependencies(${name} aerohopf)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  if(label STREQUAL "long")
+    set(timeout 7200)  # long cases (e.g. AGARD coarse Hopf, ~20-30 min) outlast scripts/test's default
+  else()
+    set(timeout 1500)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(core)
