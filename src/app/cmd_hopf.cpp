@@ -24,32 +24,11 @@
 #include "aerohopf/stability/hopf_bracket.hpp"
 #include "aerohopf/structure/structure_options.hpp"
 #include "commands.hpp"
+#include "hopf_case.hpp"
 #include "plot.hpp"
 
 namespace aerohopf::app {
 
-namespace {
-
-/// [aeroelastic] and [hopf]: the structural model and the Hopf parameter and its sweep.
-struct HopfCase {
-  bool pitch_plunge = true;
-  structure::PitchPlungeParams pp;
-  double speed_m_s = 0.0, m_ref = 0.0, rho_kg_m3 = 0.0;     // wing
-  double fsi_b = 0.27935, fsi_omega_alpha = 239.3, wing_mass = 1.866, frustum_volume = 0.13035;
-  bool sweep_speed = true;
-  bool sweep_density = false;  // parameter "density": the sweep bounds in kg/m^3 (wing), mapped to mu
-  double mu = 0.0;  // the fixed density ratio when sweeping the speed
-  double start = 1.0, end = 2.0;
-  int points = 9;
-  bool pk_start = true;  // the structure-reduced (p-k) start; else shift-invert Arnoldi
-  coupling::TransferOptions transfer;
-  double omega_max = 0.0;  // of the transfer table; 0: 1.5 x the highest natural frequency
-  stability::EigenOptions eig;
-  std::string preconditioner = "auto";
-  int krylov_dim = 40, max_restarts = 4;  // the Newton steps' GMRES
-  bool first_order_start = false;
-  double tol = 1e-10;
-};
 
 HopfCase read_hopf_case(const CaseFile& cf) {
   HopfCase h;
@@ -146,6 +125,8 @@ void write_flutter_mode(const std::string& out, const coupling::AeroelasticSyste
   write_text_atomically(out + "/mode_anim.pvd", pvd.str());
 }
 
+namespace {
+
 /// sweep.png: Re lambda and Im lambda of every p-k branch against the swept parameter.
 void plot_sweep(const std::string& out, const std::string& xlabel, bool log_x, int branches) {
   std::string re, im;
@@ -159,6 +140,8 @@ void plot_sweep(const std::string& out, const std::string& xlabel, bool log_x, i
                           "notitle\nset ylabel 'Im lambda (frequency, U/L)'\nplot {2}\nunset multiplot\n",
                           xlabel, re, im, log_x ? "set logscale x\n" : ""));
 }
+
+}  // namespace
 
 /// The Hopf guess from the parameter sweep, by the structure-reduced p-k start (default) or by
 /// shift-invert Arnoldi on the whole system at every sweep value; writes sweep.csv.
@@ -231,6 +214,107 @@ stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDyna
   return st.guess;
 }
 
+HopfModel load_hopf_model(const CaseFile& cf, const grid::GridOptions& gopts, const flow::FlowOptions& fopts,
+                          const HopfCase& hc) {
+  HopfModel m;
+  m.hc = hc;
+  m.fopts = fopts;
+  if (hc.pitch_plunge) {
+    AEROHOPF_CHECK(gopts.source == grid::GridSource::Aerofoil, "the pitch-plunge model needs grid.type = \"aerofoil\"");
+    m.span_width = gopts.aerofoil.span_width;
+  } else {
+    AEROHOPF_CHECK(gopts.source == grid::GridSource::Agard445, "the wing model needs grid.type = \"agard445\"");
+    const structure::StructureOptions so = structure::read_structure_options(cf.section("structure"));
+    const structure::ModeSet modes = structure::make_mode_set(so);
+    std::vector<double> zeta = so.damping_ratios;
+    zeta.resize(static_cast<std::size_t>(modes.num_modes()), 0.0);
+    const double L = gopts.agard.root_chord_m;
+    m.modal = structure::modal_structure(modes, zeta, hc.m_ref > 0.0 ? hc.m_ref : modes.generalized_masses[0], L,
+                                         hc.speed_m_s);
+    m.y_tip = gopts.agard.semispan_m / L;
+  }
+  m.grid = grid::build_grid(gopts);
+  m.mu_fixed = hc.mu;
+  if (m.mu_fixed <= 0.0)
+    m.mu_fixed = hc.pitch_plunge ? structure::pitch_plunge_mu(hc.pp)
+                                 : structure::density_ratio(hc.rho_kg_m3, m.modal.length_m, m.modal.m_ref);
+  if (hc.sweep_speed && !(m.mu_fixed > 0.0)) fail("sweeping the speed needs hopf.mu or aeroelastic.rho_kg_m3");
+  return m;
+}
+
+std::unique_ptr<coupling::AeroelasticSystem> HopfModel::system(double mach) const {
+  flow::FlowOptions fo = fopts;
+  fo.mach = mach;
+  if (hc.pitch_plunge)
+    return std::make_unique<coupling::AeroelasticSystem>(coupling::make_pitch_plunge_system(grid, fo, hc.pp, span_width));
+  return std::make_unique<coupling::AeroelasticSystem>(coupling::make_wing_system(grid, fo, modal, y_tip));
+}
+
+std::vector<double> steady_equilibrium(const coupling::AeroelasticSystem& sys, std::vector<double>& wf,
+                                       const flow::SteadyOptions& sopts) {
+  flow::EulerSystem flow = sys.flow();
+  if (wf.size() != flow.size()) {
+    wf.assign(flow.size(), 0.0);
+    flow.set_free_stream(wf.data());
+  }
+  const flow::SteadyResult st = flow::solve_steady(flow, wf, sopts, {});
+  if (!st.converged) fail("the steady flow at M = {} did not converge: {}", flow.options().mach, st.message);
+  spdlog::info("steady flow at M = {}: {:.1f} orders in {} steps", flow.options().mach, st.drop_orders, st.steps);
+  return sys.rest_state(&wf);
+}
+
+stability::HopfOptions hopf_options(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,
+                                    const std::vector<double>& w0, const std::vector<double>& p, std::size_t k) {
+  stability::HopfOptions ho;
+  ho.k_mu = k;
+  ho.newton.ftol = ho.newton.step_tol = hc.tol;
+  ho.newton.krylov_dim = hc.krylov_dim;
+  ho.newton.max_restarts = hc.max_restarts;
+  // The reduced form holds w0 fixed; allow the residual the steady solve actually reached.
+  std::vector<double> r0(dyn.size());
+  dyn.rhs(w0.data(), p, r0.data());
+  double worst = 0.0;
+  for (double v : r0) worst = std::max(worst, std::abs(v));
+  ho.equilibrium_tol = std::max(ho.equilibrium_tol, 2.0 * worst);
+  // auto: the exact (sparse LU) preconditioner on small systems only; its fill grows fast in 3D.
+  const bool exact = hc.preconditioner == "exact" || (hc.preconditioner == "auto" && dyn.size() <= 5000);
+  ho.preconditioner_level = exact ? stability::JacobianLevel::Exact : stability::JacobianLevel::Approximate;
+  return ho;
+}
+
+nlohmann::json flutter_quantities(const HopfModel& m, double mach, double mu, double r, double omega) {
+  constexpr double pi = 3.14159265358979323846;
+  nlohmann::json j;
+  j["mach"] = mach;
+  j["mu"] = mu;
+  j["speed_ratio"] = r;
+  j["omega"] = omega;
+  const HopfCase& hc = m.hc;
+  if (hc.pitch_plunge) {
+    const double u_star = hc.pp.u_star * r, mass_ratio = 1.0 / (pi * mu);
+    j["u_star"] = u_star;
+    j["mass_ratio"] = mass_ratio;
+    j["fsi"] = u_star / std::sqrt(mass_ratio);  // the speed index V* = U / (b omega_alpha sqrt(mass ratio))
+    j["freq_ratio"] = omega * u_star / 2.0;    // omega / omega_alpha (omega in c / U)
+    j["k"] = omega / 2.0;                      // reduced frequency on the semichord
+    return j;
+  }
+  const double U = hc.speed_m_s * r, rho = structure::density_from_ratio(mu, m.modal.length_m, m.modal.m_ref);
+  const double omega_rad_s = omega * U / m.modal.length_m;
+  const double mass_ratio = hc.wing_mass / (rho * hc.frustum_volume);
+  j["U_inf"] = U;
+  j["rho_inf"] = rho;
+  j["omega_rad_s"] = omega_rad_s;
+  j["freq_hz"] = omega_rad_s / (2.0 * pi);
+  j["mass_ratio"] = mass_ratio;
+  j["fsi"] = U / (hc.fsi_b * hc.fsi_omega_alpha * std::sqrt(mass_ratio));
+  j["freq_ratio"] = omega_rad_s / hc.fsi_omega_alpha;
+  j["k"] = omega_rad_s * hc.fsi_b / U;  // reduced frequency on the root semichord
+  return j;
+}
+
+namespace {
+
 void run_hopf(const CaseArgs& a) {
   Stopwatch clock;
   const CaseFile cf = load_case(a);
@@ -241,44 +325,20 @@ void run_hopf(const CaseArgs& a) {
   const std::string out = output_dir(a);
   make_directories(out);
 
-  std::unique_ptr<coupling::AeroelasticSystem> sys;
-  structure::ModalStructure modal;
-  if (hc.pitch_plunge) {
-    AEROHOPF_CHECK(gopts.source == grid::GridSource::Aerofoil, "the pitch-plunge model needs grid.type = \"aerofoil\"");
-    sys = std::make_unique<coupling::AeroelasticSystem>(coupling::make_pitch_plunge_system(
-        grid::build_grid(gopts), fopts, hc.pp, gopts.aerofoil.span_width));
-  } else {
-    AEROHOPF_CHECK(gopts.source == grid::GridSource::Agard445, "the wing model needs grid.type = \"agard445\"");
-    const structure::StructureOptions so = structure::read_structure_options(cf.section("structure"));
-    const structure::ModeSet modes = structure::make_mode_set(so);
-    std::vector<double> zeta = so.damping_ratios;
-    zeta.resize(static_cast<std::size_t>(modes.num_modes()), 0.0);
-    const double L = gopts.agard.root_chord_m;
-    modal = structure::modal_structure(modes, zeta, hc.m_ref > 0.0 ? hc.m_ref : modes.generalized_masses[0], L,
-                                       hc.speed_m_s);
-    sys = std::make_unique<coupling::AeroelasticSystem>(
-        coupling::make_wing_system(grid::build_grid(gopts), fopts, modal, gopts.agard.semispan_m / L));
-  }
+  const HopfModel model = load_hopf_model(cf, gopts, fopts, hc);
+  const std::unique_ptr<coupling::AeroelasticSystem> sys = model.system(fopts.mach);
+  const structure::ModalStructure& modal = model.modal;
   spdlog::info("hopf: {} model, M = {}, {} flow cells, {} structural dofs; sweeping {} from {} to {}",
                hc.pitch_plunge ? "pitch-plunge" : "wing", fopts.mach, sys->flow().n_cells(), sys->n_modes(),
                hc.sweep_speed ? "the speed ratio" : "mu", hc.start, hc.end);
 
   // The rigid steady flow (symmetric case: it is the equilibrium for every mu and speed).
-  flow::EulerSystem flow = sys->flow();
-  std::vector<double> wf(flow.size());
-  flow.set_free_stream(wf.data());
-  const flow::SteadyResult st = flow::solve_steady(flow, wf, sopts, {});
-  if (!st.converged) fail("the steady flow did not converge: {}", st.message);
-  spdlog::info("steady flow: {:.1f} orders in {} steps", st.drop_orders, st.steps);
-  const std::vector<double> w0 = sys->rest_state(&wf);
+  std::vector<double> wf;
+  const std::vector<double> w0 = steady_equilibrium(*sys, wf, sopts);
   const double steady_s = clock.seconds();
 
   const coupling::AeroelasticDynamics dyn(*sys);
-  double mu_fixed = hc.mu;
-  if (mu_fixed <= 0.0)
-    mu_fixed = hc.pitch_plunge ? structure::pitch_plunge_mu(hc.pp)
-                               : structure::density_ratio(hc.rho_kg_m3, modal.length_m, modal.m_ref);
-  if (hc.sweep_speed && !(mu_fixed > 0.0)) fail("sweeping the speed needs hopf.mu or aeroelastic.rho_kg_m3");
+  const double mu_fixed = model.mu_fixed;
   const std::size_t k = hc.sweep_speed ? 1 : 0;
   std::vector<double> p{mu_fixed, 1.0};
   std::vector<double> values = sweep_values(hc);
@@ -288,22 +348,7 @@ void run_hopf(const CaseArgs& a) {
   const stability::HopfGuess guess = bracket(hc, dyn, w0, p, k, values, out, start_info);
   const double sweep_s = clock.seconds() - steady_s;
 
-  stability::HopfOptions ho;
-  ho.k_mu = k;
-  ho.newton.ftol = ho.newton.step_tol = hc.tol;
-  ho.newton.krylov_dim = hc.krylov_dim;
-  ho.newton.max_restarts = hc.max_restarts;
-  // The reduced form holds w0 fixed; allow the residual the steady solve actually reached.
-  {
-    std::vector<double> r0(sys->size());
-    dyn.rhs(w0.data(), p, r0.data());
-    double worst = 0.0;
-    for (double v : r0) worst = std::max(worst, std::abs(v));
-    ho.equilibrium_tol = std::max(ho.equilibrium_tol, 2.0 * worst);
-  }
-  // auto: the exact (sparse LU) preconditioner on small systems only; its fill grows fast in 3D.
-  const bool exact = hc.preconditioner == "exact" || (hc.preconditioner == "auto" && sys->size() <= 5000);
-  ho.preconditioner_level = exact ? stability::JacobianLevel::Exact : stability::JacobianLevel::Approximate;
+  const stability::HopfOptions ho = hopf_options(hc, dyn, w0, p, k);
   Stopwatch hopf_clock;
   stability::HopfGuess start = guess;
   nlohmann::json first_order;
@@ -345,17 +390,13 @@ void run_hopf(const CaseArgs& a) {
   write_flutter_mode(out, *sys, h);
 
   const double mu = hc.sweep_speed ? mu_fixed : h.mu, r = hc.sweep_speed ? h.mu : 1.0;
-  nlohmann::json j;
+  nlohmann::json j = flutter_quantities(model, fopts.mach, mu, r, h.omega);
   j["converged"] = h.converged;
-  j["mach"] = fopts.mach;
-  j["mu"] = mu;
-  j["speed_ratio"] = r;
-  j["omega"] = h.omega;
   j["newton_steps"] = h.newton_steps;
   j["linear_iterations"] = h.linear_iterations;
   j["residual_norm"] = h.residual_history.empty() ? 0.0 : h.residual_history.back();
-  j["start"] = start_info;
-  if (hc.first_order_start) j["first_order"] = first_order;  // the eigen start's crossing (value: the swept parameter, mu or U/U_ref)
+  j["start"] = start_info;  // the eigen start's crossing (value: the swept parameter, mu or U/U_ref)
+  if (hc.first_order_start) j["first_order"] = first_order;
   j["steady_s"] = steady_s;
   j["sweep_s"] = sweep_s;
   j["hopf_s"] = hopf_s;
@@ -370,23 +411,6 @@ void run_hopf(const CaseArgs& a) {
   long gmres = 0;
   for (long it : h.linear_iterations) gmres += it;
   j["gmres_per_newton_step"] = static_cast<double>(gmres) / static_cast<double>(std::max(1L, h.newton_steps));
-  if (hc.pitch_plunge) {
-    const double u_star = hc.pp.u_star * r, mass_ratio = 1.0 / (3.14159265358979323846 * mu);
-    j["u_star"] = u_star;
-    j["mass_ratio"] = mass_ratio;
-    j["fsi"] = u_star / std::sqrt(mass_ratio);  // the speed index V* = U / (b omega_alpha sqrt(mass ratio))
-    j["freq_ratio"] = h.omega * u_star / 2.0;    // omega / omega_alpha (omega in c / U)
-  } else {
-    const double U = hc.speed_m_s * r, rho = structure::density_from_ratio(mu, modal.length_m, modal.m_ref);
-    j["U_inf"] = U;
-    j["rho_inf"] = rho;
-    j["omega_rad_s"] = h.omega * U / modal.length_m;
-    j["freq_hz"] = j["omega_rad_s"].get<double>() / (2.0 * 3.14159265358979323846);
-    const double mass_ratio = hc.wing_mass / (rho * hc.frustum_volume);
-    j["mass_ratio"] = mass_ratio;
-    j["fsi"] = U / (hc.fsi_b * hc.fsi_omega_alpha * std::sqrt(mass_ratio));
-    j["freq_ratio"] = j["omega_rad_s"].get<double>() / hc.fsi_omega_alpha;
-  }
   write_text_atomically(out + "/hopf.json", j.dump(2) + "\n");
   spdlog::info("Hopf point: {} = {:.8g}, omega = {:.8g}; FSI {:.5f}, frequency ratio {:.5f} ({} Newton steps, {:.1f} s)",
                hc.sweep_speed ? "U/U_ref" : "mu", h.mu, h.omega, j["fsi"].get<double>(),

@@ -113,7 +113,9 @@ AeroTransfer::AeroTransfer(const AeroelasticSystem& sys, const double* w0, doubl
   for (int j = 0; j < N; ++j) {
     const long before = iterations_;
     const double w = nodes_[static_cast<std::size_t>(j)];
-    Y = shifted_flow_solve(J2_, J1_, w, Afs_.cast<Complex>(), opts_, iterations_, j > 0 ? &Y : nullptr);
+    TransferOptions table = opts_;
+    table.rel_tol = std::max(opts_.rel_tol, opts_.table_rel_tol);
+    Y = shifted_flow_solve(J2_, J1_, w, Afs_.cast<Complex>(), table, iterations_, j > 0 ? &Y : nullptr);
     solves_ += static_cast<int>(Afs_.cols());
     H_.push_back(dQds_.cast<Complex>() - dQdw_.cast<Complex>() * Y);
     if (progress) progress(j, nodes_[static_cast<std::size_t>(j)], static_cast<int>(iterations_ - before));

@@ -28,7 +28,8 @@ struct TransferOptions {
   int points = 17;   ///< Chebyshev-Lobatto frequencies on [omega_min, omega_max]
   int restart = 40;  ///< GMRES(m) on the real 2N form of (A_ff - i omega) y = b (2m if it stagnates)
   int max_iters = 2000;
-  double rel_tol = 1e-9;
+  double rel_tol = 1e-9;        ///< direct evaluations (the refined crossing, the flow response)
+  double table_rel_tol = 1e-6;  ///< the tabulated frequencies (interpolation errs by ~1e-3 anyway)
 };
 
 /// H(i omega) of the system at the equilibrium w0, tabulated and interpolated (barycentric

@@ -1,0 +1,78 @@
+#pragma once
+// Internal to the app: the [aeroelastic] / [hopf] case tables and the pieces `hopf` and `trace`
+// share (the model at a Mach number, the steady equilibrium, the eigen start, the Hopf options
+// and the reported flutter quantities).
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "aerohopf/core/case_file.hpp"
+#include "aerohopf/coupling/aeroelastic_builders.hpp"
+#include "aerohopf/coupling/aeroelastic_dynamics.hpp"
+#include "aerohopf/coupling/flutter_start.hpp"
+#include "aerohopf/flow/steady_solver.hpp"
+#include "aerohopf/grid/grid_options.hpp"
+#include "aerohopf/stability/hopf_bracket.hpp"
+#include "aerohopf/structure/structure_options.hpp"
+
+namespace aerohopf::app {
+
+/// [aeroelastic] and [hopf]: the structural model and the Hopf parameter and its sweep.
+struct HopfCase {
+  bool pitch_plunge = true;
+  structure::PitchPlungeParams pp;
+  double speed_m_s = 0.0, m_ref = 0.0, rho_kg_m3 = 0.0;     // wing
+  double fsi_b = 0.27935, fsi_omega_alpha = 239.3, wing_mass = 1.866, frustum_volume = 0.13035;
+  bool sweep_speed = true;
+  bool sweep_density = false;  // parameter "density": the sweep bounds in kg/m^3 (wing), mapped to mu
+  double mu = 0.0;  // the fixed density ratio when sweeping the speed
+  double start = 1.0, end = 2.0;
+  int points = 9;
+  bool pk_start = true;  // the structure-reduced (p-k) start; else shift-invert Arnoldi
+  coupling::TransferOptions transfer;
+  double omega_max = 0.0;  // of the transfer table; 0: 1.5 x the highest natural frequency
+  stability::EigenOptions eig;
+  std::string preconditioner = "auto";
+  int krylov_dim = 40, max_restarts = 4;  // the Newton steps' GMRES
+  bool first_order_start = false;
+  double tol = 1e-10;
+};
+
+HopfCase read_hopf_case(const CaseFile& cf);
+/// The sweep values: linear in the speed ratio, geometric in mu or density.
+std::vector<double> sweep_values(const HopfCase& h);
+
+/// The aeroelastic model of a case, buildable at any Mach number.
+struct HopfModel {
+  HopfCase hc;
+  flow::FlowOptions fopts;
+  structure::ModalStructure modal;  ///< wing
+  grid::MultiBlockGrid grid;
+  double span_width = 0.0, y_tip = 0.0;
+  double mu_fixed = 0.0;  ///< the density ratio held when the speed is the Hopf parameter
+  std::unique_ptr<coupling::AeroelasticSystem> system(double mach) const;
+};
+HopfModel load_hopf_model(const CaseFile& cf, const grid::GridOptions& gopts, const flow::FlowOptions& fopts,
+                          const HopfCase& hc);
+
+/// The rigid steady flow of `sys`, from wf (the free stream if wf is empty; solved in place); the
+/// coupled rest state on it.
+std::vector<double> steady_equilibrium(const coupling::AeroelasticSystem& sys, std::vector<double>& wf,
+                                       const flow::SteadyOptions& sopts);
+/// The eigen start (p-k or Arnoldi) over `values` of p[k]; writes sweep.csv and sweep.png; fills
+/// `info` with the start's crossing.
+stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,
+                             const std::vector<double>& w0, const std::vector<double>& p, std::size_t k,
+                             const std::vector<double>& values, const std::string& out, nlohmann::json& info);
+/// Newton options of the case, the equilibrium tolerance from the residual w0 reached, and the
+/// preconditioner level.
+stability::HopfOptions hopf_options(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,
+                                    const std::vector<double>& w0, const std::vector<double>& p, std::size_t k);
+/// mach, mu, speed_ratio, omega, fsi, freq_ratio, k, mass_ratio and (wings) U_inf, rho_inf,
+/// omega_rad_s, freq_hz (pitch-plunge: u_star).
+nlohmann::json flutter_quantities(const HopfModel& m, double mach, double mu, double r, double omega);
+/// The flutter mode for ParaView (mode.vtm, mode_anim.pvd).
+void write_flutter_mode(const std::string& out, const coupling::AeroelasticSystem& sys, const stability::HopfResult& h);
+
+}  // namespace aerohopf::app
