@@ -38,5 +38,6 @@ Command register_grid_command(CLI::App& app);
 Command register_steady_command(CLI::App& app);
 Command register_modes_command(CLI::App& app);
 Command register_hopf_command(CLI::App& app);
+Command register_trace_command(CLI::App& app);
 
 }  // namespace aerohopf::app

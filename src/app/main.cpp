@@ -22,7 +22,7 @@ std::string output_dir(const CaseArgs& args) {
 }
 
 const std::vector<std::string>& known_case_tables() {
-  static const std::vector<std::string> tables{"case", "grid", "flow", "steady", "structure", "pitch_plunge", "aeroelastic", "hopf"};
+  static const std::vector<std::string> tables{"case", "grid", "flow", "steady", "structure", "pitch_plunge", "aeroelastic", "hopf", "trace"};
   return tables;
 }
 
@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
   std::vector<aerohopf::app::Command> commands{aerohopf::app::register_grid_command(app),
                                                 aerohopf::app::register_steady_command(app),
                                                 aerohopf::app::register_modes_command(app),
-                                                aerohopf::app::register_hopf_command(app)};
+                                                aerohopf::app::register_hopf_command(app),
+                                                aerohopf::app::register_trace_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,111 @@
+// `aerohopf trace` on the AGARD 445.6 case, tiny grid, M 0.90-0.98 in fixed steps of 0.02: the
+// boundary.csv columns, the traced point at M 0.96 against a Hopf point found from scratch there
+// (continuation from M 0.90 against a fresh p-k start: two routes to the same point), and a trace
+// killed (SIGKILL) after its second checkpoint and resumed, which must give the same rows.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "test_support.hpp"
+
+using aerohopf::testing::read_file;
+using aerohopf::testing::run_cli;
+using aerohopf::testing::scratch_dir;
+using aerohopf::testing::source_path;
+
+namespace {
+
+const std::string kCase = source_path("examples/agard445/agard445.toml") +
+                          " --set grid.preset=tiny --set aeroelastic.speed_m_s=310.9632 --set trace.mach_end=0.98"
+                          " --set trace.min_step=0.02 --set trace.max_step=0.02";
+
+std::vector<std::vector<std::string>> csv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(read_file(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> r;
+    std::string cell;
+    std::istringstream ls(line);
+    while (std::getline(ls, cell, ',')) r.push_back(cell);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::size_t checkpoint_rows(const std::string& dir) {
+  std::ifstream in(dir + "/checkpoint/trace.json");
+  if (!in) return 0;
+  try {
+    return nlohmann::json::parse(in).at("rows").size();
+  } catch (...) {
+    return 0;
+  }
+}
+
+}  // namespace
+
+TEST(CliTrace, TinyAgardTraceMatchesAFreshHopfPointAndResumesAfterAKill) {
+  const std::string a = scratch_dir("cli_trace"), b = scratch_dir("cli_trace_killed"), h = scratch_dir("cli_trace_hopf");
+  std::string out;
+  ASSERT_EQ(run_cli("trace " + kCase + " --out " + a, &out), 0) << out;
+  const auto rows = csv(a + "/boundary.csv");
+  ASSERT_EQ(rows.size(), 6u);  // header + M 0.90, 0.92, 0.94, 0.96, 0.98
+  const std::vector<std::string> want{"mach", "mu", "rho_inf", "U_inf", "fsi", "freq_ratio", "omega", "k",
+                                      "newton_steps", "linear_iterations", "wall_s"};
+  for (const auto& c : want) EXPECT_NE(std::find(rows[0].begin(), rows[0].end(), c), rows[0].end()) << c;
+  EXPECT_TRUE(std::ifstream(a + "/boundary.png").good());
+  EXPECT_NEAR(std::stod(rows[4][0]), 0.96, 1e-12);
+
+  // The Hopf point at M 0.96 from scratch.
+  ASSERT_EQ(run_cli("hopf " + kCase + " --set flow.mach=0.96 --out " + h, &out), 0) << out;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(h + "/hopf.json"));
+  const double fsi = std::stod(rows[4][4]), fr = std::stod(rows[4][5]);
+  std::printf("[ trace  ] M 0.96: traced FSI %.8f, frequency ratio %.8f; fresh Hopf point %.8f, %.8f\n", fsi, fr,
+              j["fsi"].get<double>(), j["freq_ratio"].get<double>());
+  EXPECT_NEAR(fsi, j["fsi"].get<double>(), 1e-6 * fsi);
+  EXPECT_NEAR(fr, j["freq_ratio"].get<double>(), 1e-6 * fr);
+
+  // Killed after its second checkpoint, then resumed: the same rows (wall times aside).
+  const std::string pidfile = b + "/pid";
+  const std::string cmd = "(" + std::string(AEROHOPF_BINARY) + " -q trace " + kCase + " --out " + b +
+                          " > " + b + "/log 2>&1 & echo $! > " + pidfile + ")";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const std::string pid = read_file(pidfile);
+  for (int i = 0; i < 3000 && checkpoint_rows(b) < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_GE(checkpoint_rows(b), 2u);
+  ASSERT_EQ(std::system(("kill -9 " + pid + " 2>/dev/null; sleep 0.5").c_str()), 0);
+  const std::size_t done = checkpoint_rows(b);
+  std::printf("[ trace  ] killed after %zu checkpointed points\n", done);
+  ASSERT_LT(done, 5u) << "the trace finished before it could be killed";
+  ASSERT_EQ(run_cli("trace " + kCase + " --out " + b + " --resume", &out), 0) << out;
+  EXPECT_NE(out.find("resuming after"), std::string::npos) << out;
+  const auto resumed = csv(b + "/boundary.csv");
+  ASSERT_EQ(resumed.size(), rows.size());
+  const std::size_t wall = static_cast<std::size_t>(std::find(rows[0].begin(), rows[0].end(), "wall_s") - rows[0].begin());
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    for (std::size_t c = 0; c < rows[r].size(); ++c)
+      if (c != wall) {
+        EXPECT_EQ(resumed[r][c], rows[r][c]) << "row " << r << " column " << rows[0][c];
+      }
+}
+
+TEST(CliTrace, BadTraceTableIsAOneLineError) {
+  const std::string c = "trace " + kCase + " --out " + scratch_dir("cli_trace_bad");
+  std::string out;
+  EXPECT_EQ(run_cli(c + " --set trace.mach_stop=1.0", &out), 2);
+  EXPECT_NE(out.find("trace.mach_stop"), std::string::npos) << out;
+  EXPECT_EQ(run_cli(c + " --set trace.speed_of_sound_m_s=[340.0]", &out), 2);
+  EXPECT_NE(out.find("speed_of_sound_m_s"), std::string::npos) << out;
+  EXPECT_EQ(run_cli(c + " --set trace.mach_end=0.9", &out), 2);
+  EXPECT_NE(out.find("mach_end"), std::string::npos) << out;
+}
