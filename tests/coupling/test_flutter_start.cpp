@@ -53,6 +53,7 @@ TEST(FlutterStart, TransferInterpolationConvergesToDirectSolves) {
   coupling::TransferOptions o9, o17;
   o9.points = 9;
   o17.points = 17;
+  o9.table_rel_tol = o17.table_rel_tol = 1e-9;  // as tight as the direct solves: pure interpolation error
   const double wmax = 0.6;
   const coupling::AeroTransfer h9(*s.sys, s.w0.data(), 0.0, wmax, o9), h17(*s.sys, s.w0.data(), 0.0, wmax, o17);
   // Off-node frequencies, among them the structural range around 0.25.
