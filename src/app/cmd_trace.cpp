@@ -31,6 +31,7 @@ namespace {
 struct TraceCase {
   double mach_start = 0.9, mach_end = 0.98, step = 0.02, min_step = 0.0025, max_step = 0.05;
   int target_newton_steps = 6, max_points = 100;
+  double max_change = 0.1;  ///< relative change of the Hopf parameter or frequency per step above which a point is a jump
   std::vector<double> sos_mach, sos_m_s;  ///< speed of sound against Mach (wings); empty: constant speed
   std::vector<double> exp_mach, exp_fsi, exp_freq;
 };
@@ -51,6 +52,7 @@ TraceCase read_trace_case(const CaseFile& cf) {
   t.max_step = s.get_double("max_step", std::max(t.max_step, t.step), t.step, 1.0);
   t.target_newton_steps = s.get_int("target_newton_steps", t.target_newton_steps, 1, 50);
   t.max_points = s.get_int("max_points", t.max_points, 1, 100000);
+  t.max_change = s.get_double("max_change", t.max_change, 1e-6, 10.0);
   t.sos_mach = s.get_doubles("speed_of_sound_mach", {});
   t.sos_m_s = same_length(s, "speed_of_sound_m_s", t.sos_mach.size());
   for (std::size_t i = 1; i < t.sos_mach.size(); ++i)
@@ -287,7 +289,16 @@ void run_trace(const TraceArgs& a) {
     stability::HopfResult h;
     std::vector<double> p;
     std::string why;
-    if (!solve_point(model, t, sopts, mach, next, h, p, why)) {
+    bool ok = solve_point(model, t, sopts, mach, next, h, p, why);
+    // Natural steps cannot follow a fold in Mach: past one, Newton lands on another branch.
+    if (ok && (std::abs(h.mu - s.value) > t.max_change * std::abs(s.value) ||
+               std::abs(h.omega - s.omega) > t.max_change * std::abs(s.omega))) {
+      why = fmt::format("the point jumped ({} {:.6g} -> {:.6g}, omega {:.6g} -> {:.6g}; trace.max_change = {}): another "
+                        "branch, or a fold in Mach",
+                        model.hc.sweep_speed ? "U/U_ref" : "mu", s.value, h.mu, s.omega, h.omega, t.max_change);
+      ok = false;
+    }
+    if (!ok) {
       spdlog::warn("trace: M {:.4f} failed with step {:.4g} ({}); halving the step", mach, step, why);
       s.step = 0.5 * step;
       if (s.step < t.min_step) {
