@@ -242,6 +242,13 @@ HopfModel load_hopf_model(const CaseFile& cf, const grid::GridOptions& gopts, co
   return m;
 }
 
+std::vector<double> sweep_parameter_values(const HopfModel& m) {
+  std::vector<double> values = sweep_values(m.hc);
+  if (m.hc.sweep_density)
+    for (double& v : values) v = structure::density_ratio(v, m.modal.length_m, m.modal.m_ref);
+  return values;
+}
+
 std::unique_ptr<coupling::AeroelasticSystem> HopfModel::system(double mach) const {
   flow::FlowOptions fo = fopts;
   fo.mach = mach;
@@ -327,7 +334,6 @@ void run_hopf(const CaseArgs& a) {
 
   const HopfModel model = load_hopf_model(cf, gopts, fopts, hc);
   const std::unique_ptr<coupling::AeroelasticSystem> sys = model.system(fopts.mach);
-  const structure::ModalStructure& modal = model.modal;
   spdlog::info("hopf: {} model, M = {}, {} flow cells, {} structural dofs; sweeping {} from {} to {}",
                hc.pitch_plunge ? "pitch-plunge" : "wing", fopts.mach, sys->flow().n_cells(), sys->n_modes(),
                hc.sweep_speed ? "the speed ratio" : "mu", hc.start, hc.end);
@@ -341,9 +347,7 @@ void run_hopf(const CaseArgs& a) {
   const double mu_fixed = model.mu_fixed;
   const std::size_t k = hc.sweep_speed ? 1 : 0;
   std::vector<double> p{mu_fixed, 1.0};
-  std::vector<double> values = sweep_values(hc);
-  if (hc.sweep_density)
-    for (double& v : values) v = structure::density_ratio(v, modal.length_m, modal.m_ref);
+  const std::vector<double> values = sweep_parameter_values(model);
   nlohmann::json start_info;
   const stability::HopfGuess guess = bracket(hc, dyn, w0, p, k, values, out, start_info);
   const double sweep_s = clock.seconds() - steady_s;

@@ -196,9 +196,7 @@ TraceState first_point(const HopfModel& model, const TraceCase& t, const flow::S
   const coupling::AeroelasticDynamics dyn(*sys);
   const std::size_t k = hc.sweep_speed ? 1 : 0;
   p = {model.mu_fixed, speed_ratio_at(t, hc, t.mach_start)};
-  std::vector<double> values = sweep_values(hc);
-  if (hc.sweep_density)
-    for (double& v : values) v = structure::density_ratio(v, model.modal.length_m, model.modal.m_ref);
+  const std::vector<double> values = sweep_parameter_values(model);
   nlohmann::json info;
   const stability::HopfGuess g = bracket(hc, dyn, w0, p, k, values, out, info);
   h = stability::solve_hopf(dyn, p, g, hopf_options(hc, dyn, w0, p, k));

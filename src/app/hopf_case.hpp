@@ -55,6 +55,8 @@ struct HopfModel {
 };
 HopfModel load_hopf_model(const CaseFile& cf, const grid::GridOptions& gopts, const flow::FlowOptions& fopts,
                           const HopfCase& hc);
+/// The values of the Hopf parameter p[k] to sweep: sweep_values, with densities mapped to mu.
+std::vector<double> sweep_parameter_values(const HopfModel& m);
 
 /// The rigid steady flow of `sys`, from wf (the free stream if wf is empty; solved in place); the
 /// coupled rest state on it.

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "aerohopf/core/error.hpp"
 #include "aerohopf/sundials/krylov.hpp"
@@ -117,7 +118,7 @@ AeroTransfer::AeroTransfer(const AeroelasticSystem& sys, const double* w0, doubl
     table.rel_tol = std::max(opts_.rel_tol, opts_.table_rel_tol);
     Y = shifted_flow_solve(J2_, J1_, w, Afs_.cast<Complex>(), table, iterations_, j > 0 ? &Y : nullptr);
     solves_ += static_cast<int>(Afs_.cols());
-    H_.push_back(dQds_.cast<Complex>() - dQdw_.cast<Complex>() * Y);
+    H_.push_back(transfer(Y));
     if (progress) progress(j, nodes_[static_cast<std::size_t>(j)], static_cast<int>(iterations_ - before));
   }
 }
@@ -125,6 +126,10 @@ AeroTransfer::AeroTransfer(const AeroelasticSystem& sys, const double* w0, doubl
 Eigen::MatrixXcd AeroTransfer::evaluate(double omega) const {
   const Eigen::MatrixXcd Y = shifted_flow_solve(J2_, J1_, omega, Afs_.cast<Complex>(), opts_, iterations_);
   solves_ += static_cast<int>(Afs_.cols());
+  return transfer(Y);
+}
+
+Eigen::MatrixXcd AeroTransfer::transfer(const Eigen::MatrixXcd& Y) const {
   return dQds_.cast<Complex>() - dQdw_.cast<Complex>() * Y;
 }
 
@@ -154,27 +159,41 @@ Eigen::MatrixXcd AeroTransfer::at(double omega) const {
 
 namespace {
 
-/// The eigenvalue of T(i omega) = Js + F H(i omega) with Im > 0 nearest `near` (and its vector).
-bool nearest_eigenvalue(const AeroTransfer& H, const Eigen::MatrixXd& Js, const Eigen::MatrixXd& F, double omega,
-                        Complex near, PkEigenvalue& e) {
-  const Eigen::MatrixXcd T = Js.cast<Complex>() + F.cast<Complex>() * H.at(omega);
+/// The eigenpair of T = Js + F H nearest `near` (only among Im > 0 if `upper`), into e.lambda and
+/// e.xs (unit norm); false, with e.message naming `what`, if there is none.
+bool nearest_eigenpair(const Eigen::MatrixXd& Js, const Eigen::MatrixXd& F, const Eigen::MatrixXcd& H, Complex near,
+                       bool upper, const std::string& what, PkEigenvalue& e) {
+  const Eigen::MatrixXcd T = Js.cast<Complex>() + F.cast<Complex>() * H;
   const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(T, true);
   if (es.info() != Eigen::Success) {
-    e.message = fmt::format("the {0} x {0} eigenproblem of T(i {1:.6g}) failed", T.rows(), omega);
+    e.message = fmt::format("the {} x {} eigenproblem of {} failed", T.rows(), T.rows(), what);
     return false;
   }
   Eigen::Index best = -1;
   for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
     const Complex l = es.eigenvalues()[i];
-    if (l.imag() > 0.0 && (best < 0 || std::abs(l - near) < std::abs(es.eigenvalues()[best] - near))) best = i;
+    if ((!upper || l.imag() > 0.0) && (best < 0 || std::abs(l - near) < std::abs(es.eigenvalues()[best] - near)))
+      best = i;
   }
   if (best < 0) {
-    e.message = fmt::format("T(i {:.6g}) has no eigenvalue with Im > 0", omega);
+    e.message = fmt::format("{} has no eigenvalue with Im > 0", what);
     return false;
   }
   e.lambda = es.eigenvalues()[best];
   e.xs = es.eigenvectors().col(best).normalized();
   return true;
+}
+
+/// The eigenvalue of T(i omega) = Js + F H(i omega) with Im > 0 nearest `near` (and its vector).
+bool nearest_eigenvalue(const AeroTransfer& H, const Eigen::MatrixXd& Js, const Eigen::MatrixXd& F, double omega,
+                        Complex near, PkEigenvalue& e) {
+  return nearest_eigenpair(Js, F, H.at(omega), near, true, fmt::format("T(i {:.6g})", omega), e);
+}
+
+/// J_s(r) and F(mu) = [0; mu M^{-1}] at the parameters p.
+std::pair<Eigen::MatrixXd, Eigen::MatrixXd> structure_matrices(const AeroelasticDynamics& dyn,
+                                                               const std::vector<double>& p) {
+  return {dyn.structure_state_jacobian(AeroelasticDynamics::speed_ratio(p)), dyn.system().model().force_jacobian(p[0])};
 }
 
 }  // namespace
@@ -222,17 +241,10 @@ namespace {
 /// T(x) = Js(r) + F(mu) Hs nearest e.lambda has Re = 0, by the secant method.
 bool frozen_crossing(const AeroelasticDynamics& dyn, const Eigen::MatrixXcd& Hs, std::vector<double> p,
                      std::size_t k, double& x, PkEigenvalue& e) {
-  const auto& model = dyn.system().model();
   const auto eig_at = [&](double v) {
     p[k] = v;
-    const Eigen::MatrixXd Js = dyn.structure_state_jacobian(AeroelasticDynamics::speed_ratio(p));
-    const Eigen::MatrixXcd T = Js.cast<Complex>() + model.force_jacobian(p[0]).cast<Complex>() * Hs;
-    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(T, true);
-    Eigen::Index best = 0;
-    for (Eigen::Index i = 1; i < es.eigenvalues().size(); ++i)
-      if (std::abs(es.eigenvalues()[i] - e.lambda) < std::abs(es.eigenvalues()[best] - e.lambda)) best = i;
-    e.lambda = es.eigenvalues()[best];
-    e.xs = es.eigenvectors().col(best).normalized();
+    const auto [Js, F] = structure_matrices(dyn, p);
+    nearest_eigenpair(Js, F, Hs, e.lambda, false, "T with H frozen", e);  // never fails: any eigenvalue will do
     return e.lambda.real();
   };
   double x0 = x, f0 = eig_at(x0), x1 = x * (1.0 + 1e-3), f1 = eig_at(x1);
@@ -255,17 +267,13 @@ bool frozen_crossing(const AeroelasticDynamics& dyn, const Eigen::MatrixXcd& Hs,
 void refine_crossing(const AeroelasticDynamics& dyn, const AeroTransfer& H, const std::vector<double>& p,
                      std::size_t k, const PkOptions& o, double& x, PkEigenvalue& e, int& evaluations) {
   double w0 = e.lambda.imag(), g0 = 0.0, w1 = w0;
-  double x_best = x;
-  PkEigenvalue e_best = e;
   for (evaluations = 0; evaluations < o.refine_evaluations;) {
-    PkEigenvalue trial = e_best;
-    double xt = x_best;
+    PkEigenvalue trial = e;
+    double xt = x;
     const Eigen::MatrixXcd Hs = H.evaluate(w1);
     ++evaluations;
     if (!frozen_crossing(dyn, Hs, p, k, xt, trial)) return;  // keep the last good crossing
     const double g1 = trial.lambda.imag() - w1;
-    x_best = xt;
-    e_best = trial;
     x = xt;
     e = trial;
     if (std::abs(g1) <= o.refine_tol * w1) return;
@@ -288,8 +296,7 @@ PkStart pk_hopf_start(const AeroelasticDynamics& dyn, const AeroTransfer& H, con
   const Eigen::VectorXd wn = model.natural_frequencies();
   const auto at = [&](double v, const std::vector<double>& starts) {
     p[k] = v;
-    const double r = AeroelasticDynamics::speed_ratio(p);
-    const Eigen::MatrixXd Js = dyn.structure_state_jacobian(r), F = model.force_jacobian(p[0]);
+    const auto [Js, F] = structure_matrices(dyn, p);
     PkSweepPoint pt;
     pt.value = v;
     for (std::size_t b = 0; b < starts.size(); ++b) {
@@ -334,8 +341,8 @@ PkStart pk_hopf_start(const AeroelasticDynamics& dyn, const AeroTransfer& H, con
     for (int it = 0; it < 100 && std::abs(e.lambda.real()) > 1e-13 && std::abs(x1 - x0) > 1e-13 * std::abs(x1); ++it) {
       x = x1 - f1 * (x1 - x0) / (f1 - f0);
       p[k] = x;
-      const double r = AeroelasticDynamics::speed_ratio(p);
-      e = pk_eigenvalue(H, dyn.structure_state_jacobian(r), model.force_jacobian(p[0]), omega, o);
+      const auto [Js, F] = structure_matrices(dyn, p);
+      e = pk_eigenvalue(H, Js, F, omega, o);
       if (!e.converged) {
         out.message = fmt::format("refining the crossing of branch {} at {} = {:.8g}: {}", b + 1,
                                   dyn.param_name(k), x, e.message);

@@ -56,8 +56,8 @@ class AeroTransfer {
   int flow_solves() const { return solves_; }
 
  private:
-  /// y = (A_ff - i omega)^{-1} (b_re + i b_im) (b_im may be null).
-  void solve(double omega, const double* b_re, const double* b_im, double* y_re, double* y_im) const;
+  /// H = dQ/ds - dQ/dw_f Y from the flow response Y = (A_ff - i omega)^{-1} A_fs.
+  Eigen::MatrixXcd transfer(const Eigen::MatrixXcd& Y) const;
 
   const AeroelasticSystem& sys_;
   flow::BlockMatrix J1_, J2_;
