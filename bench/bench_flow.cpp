@@ -53,6 +53,18 @@ nlohmann::json bench_preset(const std::string& preset) {
   j["ilu_factor_s"] = time_best(3, [&] { ilu.factor(J1); });
   j["ilu_solve_s"] = time_best(5, [&] { ilu.solve(x.data(), y.data()); });
   j["matvec2_s"] = time_best(5, [&] { J2.multiply(x.data(), y.data()); });
+  {
+    flow::FloatBlockMatrix J2f(flow::jacobian_pattern(sys, 2));
+    flow::assemble_jacobian(sys, w.data(), 2, J2f);
+    j["matvec2_float_s"] = time_best(5, [&] { J2f.multiply(x.data(), y.data()); });
+  }
+  // The storage-free exact products (two directions at once, and one).
+  std::vector<double> x2(x), y2(y.size());
+  j["dual_product2_s"] = time_best(3, [&] {
+    flow::jacobian_product<2>(sys, w.data(), 2, {x.data(), x2.data()}, {y.data(), y2.data()});
+  });
+  j["dual_product1_s"] = time_best(3, [&] { flow::jacobian_product<1>(sys, w.data(), 2, {x.data()}, {y.data()}); });
+  j["dual_product2_over_residual"] = j["dual_product2_s"].get<double>() / t_res;
   j["peak_rss_mb"] = peak_rss_mb();
   j["peak_bytes_per_point"] = peak_rss_mb() * 1048576.0 / static_cast<double>(sys.grid().point_count());
   return j;

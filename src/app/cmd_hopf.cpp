@@ -61,10 +61,13 @@ HopfCase read_hopf_case(const CaseFile& cf) {
   h.preconditioner = hs.get_choice("preconditioner", "auto", {"auto", "exact", "approximate"});
   h.pk.refine_evaluations = hs.get_int("refine_evaluations", h.pk.refine_evaluations, 0, 20);
   h.transfer.order = hs.get_int("transfer_order", h.transfer.order, 1, 2);
+  h.transfer.restart = hs.get_int("transfer_restart", h.transfer.restart, 5, 1000);
   h.first_order_start = hs.get_bool("first_order_start", h.transfer.order == 1);
   if (h.transfer.order == 1 && !h.first_order_start)
     fail("{}: hopf.transfer_order = 1 finds the first-order system's Hopf point, so it needs first_order_start",
          hs.where("first_order_start"));
+  h.dynamics.float_newton_matrix =
+      hs.get_choice("newton_products", "float_jacobian", {"float_jacobian", "dual"}) == "float_jacobian";
   h.krylov_dim = hs.get_int("krylov_dim", h.krylov_dim, 5, 1000);
   h.max_restarts = hs.get_int("krylov_restarts", h.max_restarts, 0, 100);
   h.eig.krylov_dim = hs.get_int("eigen_krylov_dim", 30, 4, 500);
@@ -331,7 +334,7 @@ stability::HopfResult solve_flutter_point(const HopfCase& hc, const coupling::Ae
                                           const std::vector<double>& p, const stability::HopfGuess& guess,
                                           const stability::HopfOptions& ho, nlohmann::json& first_order) {
   if (!hc.first_order_start) return stability::solve_hopf(dyn, p, guess, ho);
-  coupling::ShiftedSolveOptions fo;
+  coupling::ShiftedSolveOptions fo = hc.dynamics;
   fo.product = coupling::CoupledProduct::FirstOrder;
   const coupling::AeroelasticDynamics dyn1(dyn.system(), fo);
   const stability::HopfResult h1 = stability::solve_hopf(dyn1, p, guess, ho);
@@ -372,20 +375,25 @@ void run_hopf(const CaseArgs& a) {
   const std::vector<double> w0 = steady_equilibrium(*sys, wf, sopts);
   const double steady_s = clock.seconds();
 
-  const coupling::AeroelasticDynamics dyn(*sys);
+  const coupling::AeroelasticDynamics dyn(*sys, hc.dynamics);
   const double mu_fixed = model.mu_fixed;
   const std::size_t k = hc.sweep_speed ? 1 : 0;
   std::vector<double> p{mu_fixed, 1.0};
   const std::vector<double> values = sweep_parameter_values(model);
   nlohmann::json start_info;
+  const double steady_peak = phase_peak_rss_mb();
+  const bool phases = reset_phase_peak();
   const stability::HopfGuess guess = bracket(hc, dyn, w0, p, k, values, out, start_info);
   const double sweep_s = clock.seconds() - steady_s;
+  const double start_peak = phase_peak_rss_mb();
+  reset_phase_peak();
 
   const stability::HopfOptions ho = hopf_options(hc, dyn, w0, p, k);
   Stopwatch hopf_clock;
   nlohmann::json first_order;
   const stability::HopfResult h = solve_flutter_point(hc, dyn, p, guess, ho, first_order);
   const double hopf_s = hopf_clock.seconds();
+  const double hopf_peak = phase_peak_rss_mb();
   std::ostringstream hist;
   hist << "newton_step,residual,linear_iterations\n";
   for (std::size_t i = 0; i < h.residual_history.size(); ++i)
@@ -420,12 +428,20 @@ void run_hopf(const CaseArgs& a) {
   j["hopf_s"] = hopf_s;
   j["hopf_over_steady"] = hopf_s / std::max(steady_s, 1e-300);
   j["wall_s"] = clock.seconds();
-  j["peak_rss_mb"] = peak_rss_mb();
+  // Resetting the phase peak resets the process's own (getrusage) peak too: then the run's peak is
+  // the largest phase peak, the output stage's included.
+  j["peak_rss_mb"] = phases ? std::max({steady_peak, start_peak, hopf_peak, phase_peak_rss_mb()}) : peak_rss_mb();
   std::size_t points = 0;
   for (const auto& b : sys->flow().grid().blocks) points += b.point_count();
   j["grid_points"] = points;
   j["flow_cells"] = sys->flow().n_cells();
   j["peak_bytes_per_point"] = j["peak_rss_mb"].get<double>() * 1048576.0 / static_cast<double>(points);
+  if (phases && hopf_peak > 0.0) {  // each stage's own peak resident size (Linux VmHWM, reset between stages)
+    const auto per_point = [&](double mb) { return mb * 1048576.0 / static_cast<double>(points); };
+    j["phase_peak_rss_mb"] = {{"steady", steady_peak}, {"start", start_peak}, {"hopf", hopf_peak}};
+    j["phase_peak_bytes_per_point"] = {
+        {"steady", per_point(steady_peak)}, {"start", per_point(start_peak)}, {"hopf", per_point(hopf_peak)}};
+  }
   long gmres = 0;
   for (long it : h.linear_iterations) gmres += it;
   j["gmres_per_newton_step"] = static_cast<double>(gmres) / static_cast<double>(std::max(1L, h.newton_steps));

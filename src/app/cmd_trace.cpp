@@ -197,7 +197,7 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
       wf.clear();
       w0 = steady_equilibrium(*sys, wf, sopts);
     }
-    const coupling::AeroelasticDynamics dyn(*sys);
+    const coupling::AeroelasticDynamics dyn(*sys, model.hc.dynamics);
     const std::size_t k = model.hc.sweep_speed ? 1 : 0;
     p = {model.mu_fixed, speed_ratio_at(t, model.hc, mach)};
     stability::HopfGuess g;
@@ -235,7 +235,7 @@ TraceState first_point(const HopfModel& model, const TraceCase& t, const flow::S
   const auto sys = model.system(t.mach_start);
   TraceState s;
   const std::vector<double> w0 = steady_equilibrium(*sys, s.wf, sopts);
-  const coupling::AeroelasticDynamics dyn(*sys);
+  const coupling::AeroelasticDynamics dyn(*sys, hc.dynamics);
   const std::size_t k = hc.sweep_speed ? 1 : 0;
   p = {model.mu_fixed, speed_ratio_at(t, hc, t.mach_start)};
   const std::vector<double> values = sweep_parameter_values(model);

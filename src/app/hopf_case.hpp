@@ -35,7 +35,8 @@ struct HopfCase {
   double omega_max = 0.0;  // of the transfer table; 0: 1.5 x the highest natural frequency
   stability::EigenOptions eig;
   std::string preconditioner = "auto";
-  int krylov_dim = 40, max_restarts = 4;  // the Newton steps' GMRES
+  coupling::ShiftedSolveOptions dynamics;  // how the Newton matrix's products are formed (hopf.newton_products)
+  int krylov_dim = 30, max_restarts = 4;  // the Newton steps' GMRES
   bool first_order_start = false;  // also implied by transfer.order = 1 (hopf.transfer_order)
   double tol = 1e-10;
 };

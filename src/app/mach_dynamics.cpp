@@ -69,6 +69,16 @@ void MachDynamics::jacobian_times(const double* w, const std::vector<double>& p,
   at(p[2]).jacobian_times(w, inner_params(p), x, y);
 }
 
+void MachDynamics::jacobian_times2(const double* w, const std::vector<double>& p, const double* x1, const double* x2,
+                                   double* y1, double* y2) const {
+  at(p[2]).jacobian_times2(w, inner_params(p), x1, x2, y1, y2);
+}
+
+void MachDynamics::newton_jacobian_times2(const double* w, const std::vector<double>& p, const double* x1,
+                                          const double* x2, double* y1, double* y2) const {
+  at(p[2]).newton_jacobian_times2(w, inner_params(p), x1, x2, y1, y2);
+}
+
 void MachDynamics::param_derivative(const double* w, const std::vector<double>& p, std::size_t k, double* df) const {
   AEROHOPF_CHECK(k < 3, "MachDynamics has 3 parameters (mu, U/U_ref, Mach), asked for parameter {}", k);
   if (k == 0 || (k == 1 && !speed_of_mach_)) {

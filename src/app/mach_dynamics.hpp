@@ -28,6 +28,10 @@ class MachDynamics final : public stability::DynamicalSystem {
   std::string param_name(std::size_t k) const override;
   void rhs(const double* w, const std::vector<double>& p, double* f) const override;
   void jacobian_times(const double* w, const std::vector<double>& p, const double* x, double* y) const override;
+  void jacobian_times2(const double* w, const std::vector<double>& p, const double* x1, const double* x2, double* y1,
+                       double* y2) const override;
+  void newton_jacobian_times2(const double* w, const std::vector<double>& p, const double* x1, const double* x2,
+                              double* y1, double* y2) const override;
   void param_derivative(const double* w, const std::vector<double>& p, std::size_t k, double* df) const override;
   bool sparse_jacobian(const double* w, const std::vector<double>& p, stability::JacobianLevel level,
                        Eigen::SparseMatrix<double>& A) const override;

@@ -1,5 +1,6 @@
 // aerohopf command line: the grid, steady, modes, hopf, trace, transient and verify subcommands.
 // Errors print one line and exit with code 2.
+#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
@@ -36,6 +37,11 @@ CaseFile load_case(const CaseArgs& args) {
 }  // namespace aerohopf::app
 
 int main(int argc, char** argv) {
+  // Blocks of 1 MiB and more (vectors of a state, Jacobians, Krylov bases) are mapped on their
+  // own and go back to the system when freed. glibc's default raises this threshold to the
+  // largest block freed so far (up to 32 MiB), after which such blocks come from the heap and
+  // freed ones stay resident: 20-30 MB of the Hopf stage's peak on AGARD coarse.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   CLI::App app{"aerohopf: flutter boundaries of wings as Hopf bifurcations of the coupled Euler-structure "
                "system.\nRun `aerohopf <command> --help` for a command's options."};
   app.require_subcommand(1);

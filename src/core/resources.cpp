@@ -2,12 +2,36 @@
 
 #include <sys/resource.h>
 
+#include <fstream>
+#include <string>
+
 namespace aerohopf {
 
 double peak_rss_mb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux reports KiB
+}
+
+double phase_peak_rss_mb() {
+  std::ifstream in("/proc/self/status");
+  std::string key;
+  while (in >> key) {
+    if (key == "VmHWM:") {
+      double kib = 0.0;
+      in >> kib;
+      return kib / 1024.0;
+    }
+    in.ignore(1 << 12, '\n');
+  }
+  return -1.0;
+}
+
+bool reset_phase_peak() {
+  std::ofstream out("/proc/self/clear_refs");
+  out << "5";  // resets the peak resident set size to the current one
+  out.flush();
+  return static_cast<bool>(out);
 }
 
 }  // namespace aerohopf

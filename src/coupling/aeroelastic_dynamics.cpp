@@ -22,23 +22,33 @@ using detail::FlowShiftedIlu;
 class CoupledBlockPreconditioner : public stability::ShiftedSolver {
  public:
   CoupledBlockPreconditioner(const AeroelasticSystem& sys, const double* w, double mu, Complex sigma,
-                             const Eigen::MatrixXd& Js)
+                             const Eigen::MatrixXd& Js, const Eigen::MatrixXd* afs)
       : nf_(sys.n_flow()), ns_(2 * sys.n_modes()) {
     {
       flow::FloatBlockMatrix A(flow::jacobian_pattern(sys.flow(), 1));
       sys.flow_jacobian(w, 1, A);
       flow_ = std::make_unique<FlowShiftedIlu>(A, sigma);
     }
-    const Eigen::MatrixXd Afs = sys.flow_structure_block(w);
+    Eigen::MatrixXd own;
+    if (afs == nullptr) own = sys.flow_structure_block(w);
+    const Eigen::MatrixXd& Afs = afs ? *afs : own;
     asf_ = sys.structure_flow_block(w, mu);
-    // Y = (A_ff - sigma)^{-1} A_fs, column by column.
+    // Y = (A_ff - sigma)^{-1} A_fs, column by column, kept in float (the preconditioner's own
+    // accuracy is far coarser).
     yre_.resize(static_cast<Eigen::Index>(nf_), ns_);
     yim_.resize(static_cast<Eigen::Index>(nf_), ns_);
-    for (int c = 0; c < ns_; ++c) flow_->solve(Afs.col(c).data(), nullptr, yre_.col(c).data(), yim_.col(c).data());
+    Eigen::VectorXd cr(static_cast<Eigen::Index>(nf_)), ci(static_cast<Eigen::Index>(nf_));
+    Eigen::MatrixXcd AsfY(ns_, ns_);
+    for (int c = 0; c < ns_; ++c) {
+      flow_->solve(Afs.col(c).data(), nullptr, cr.data(), ci.data());
+      yre_.col(c) = cr.cast<float>();
+      yim_.col(c) = ci.cast<float>();
+      AsfY.col(c) = (asf_ * cr).cast<Complex>() + Complex(0.0, 1.0) * (asf_ * ci).cast<Complex>();
+    }
     // S = (A_ss - sigma) - A_sf Y.
     Eigen::MatrixXcd S = (Js + sys.model().force_jacobian(mu) * sys.force_structure_jacobian(w)).cast<Complex>();
     S.diagonal().array() -= sigma;
-    S -= (asf_ * yre_).cast<Complex>() + Complex(0.0, 1.0) * (asf_ * yim_).cast<Complex>();
+    S -= AsfY;
     schur_ = Eigen::PartialPivLU<Eigen::MatrixXcd>(S);
     AEROHOPF_CHECK(std::isfinite(std::abs(schur_.determinant())) && std::abs(schur_.determinant()) > 0.0,
                    "coupled preconditioner: the structural Schur complement is singular at sigma = {} + {}i",
@@ -57,8 +67,13 @@ class CoupledBlockPreconditioner : public stability::ShiftedSolver {
     const Eigen::VectorXcd zs = schur_.solve(t);
     const Eigen::VectorXd zs_re = zs.real(), zs_im = zs.imag();
     // z_f = z_f' - Y z_s (complex product)
-    Eigen::Map<Eigen::VectorXd>(z_re, nf) = zr_ - (yre_ * zs_re - yim_ * zs_im);
-    Eigen::Map<Eigen::VectorXd>(z_im, nf) = zi_ - (yre_ * zs_im + yim_ * zs_re);
+    Eigen::Map<Eigen::VectorXd> out_re(z_re, nf), out_im(z_im, nf);
+    out_re = zr_;
+    out_im = zi_;
+    for (Eigen::Index c = 0; c < ns; ++c) {  // column by column: no double copy of Y
+      out_re -= yre_.col(c).cast<double>() * zs_re[c] - yim_.col(c).cast<double>() * zs_im[c];
+      out_im -= yre_.col(c).cast<double>() * zs_im[c] + yim_.col(c).cast<double>() * zs_re[c];
+    }
     for (Eigen::Index i = 0; i < ns; ++i) {
       z_re[nf + i] = zs_re[i];
       z_im[nf + i] = zs_im[i];
@@ -70,7 +85,7 @@ class CoupledBlockPreconditioner : public stability::ShiftedSolver {
   int ns_;
   std::unique_ptr<FlowShiftedIlu> flow_;
   Eigen::SparseMatrix<double, Eigen::RowMajor> asf_;
-  Eigen::MatrixXd yre_, yim_;
+  Eigen::MatrixXf yre_, yim_;
   Eigen::PartialPivLU<Eigen::MatrixXcd> schur_;
   Eigen::VectorXd zr_, zi_;
 };
@@ -140,8 +155,9 @@ class ExactShiftedSolver : public stability::ShiftedSolver {
 }  // namespace
 
 std::unique_ptr<stability::ShiftedSolver> coupled_block_preconditioner(const AeroelasticSystem& sys, const double* w,
-                                                                       double mu, Complex sigma, const Eigen::MatrixXd& Js) {
-  return std::make_unique<CoupledBlockPreconditioner>(sys, w, mu, sigma, Js);
+                                                                       double mu, Complex sigma, const Eigen::MatrixXd& Js,
+                                                                       const Eigen::MatrixXd* afs) {
+  return std::make_unique<CoupledBlockPreconditioner>(sys, w, mu, sigma, Js, afs);
 }
 
 Eigen::MatrixXd AeroelasticDynamics::structure_state_jacobian(double r) const {
@@ -164,19 +180,55 @@ void AeroelasticDynamics::rhs(const double* w, const std::vector<double>& p, dou
       (structure_state_jacobian(r) - sys_.model().state_jacobian()) * s;
 }
 
-const AeroelasticDynamics::Assembled& AeroelasticDynamics::assembled(const double* w) const {
+const AeroelasticDynamics::Blocks& AeroelasticDynamics::blocks(const double* w) const {
   const std::size_t n = sys_.size();
-  if (cache_ && std::equal(w, w + n, cache_->w.begin())) return *cache_;
-  auto c = std::make_unique<Assembled>();
+  for (int k = 0; k < 2; ++k)
+    if (cache_[k] && std::equal(w, w + n, cache_[k]->w.begin())) {
+      last_ = k;
+      return *cache_[k];
+    }
+  // The victim: an empty slot, else the one without a float Jacobian, else the older one.
+  int v = 1 - last_;
+  if (!cache_[0] || !cache_[1])
+    v = cache_[0] ? 1 : 0;
+  else if (static_cast<bool>(cache_[0]->Jf) != static_cast<bool>(cache_[1]->Jf))
+    v = cache_[0]->Jf ? 1 : 0;
+  cache_[v].reset();  // before the new blocks are built: never more than two sets alive
+  auto c = std::make_unique<Blocks>();
   c->w.assign(w, w + n);
-  const int order = opts_.product == CoupledProduct::FirstOrder ? 1 : 2;
-  c->J2 = flow::BlockMatrix(flow::jacobian_pattern(sys_.flow(), order));
-  sys_.flow_jacobian(w, order, c->J2);
   c->Afs = sys_.flow_structure_block(w);
   c->dQdw = sys_.force_flow_jacobian(w);
   c->dQds = sys_.force_structure_jacobian(w);
-  cache_ = std::move(c);
-  return *cache_;
+  if (opts_.product == CoupledProduct::Assembled) {
+    c->J2 = std::make_unique<flow::BlockMatrix>(flow::jacobian_pattern(sys_.flow(), 2));
+    sys_.flow_jacobian(w, 2, *c->J2);
+  }
+  cache_[v] = std::move(c);
+  last_ = v;
+  return *cache_[v];
+}
+
+const flow::FloatBlockMatrix& AeroelasticDynamics::float_flow_jacobian(const double* w) const {
+  blocks(w);
+  Blocks& b = *cache_[last_];
+  if (!b.Jf) {
+    // One float Jacobian at a time: drop the other slot's.
+    if (cache_[1 - last_]) cache_[1 - last_]->Jf.reset();
+    b.Jf = std::make_unique<flow::FloatBlockMatrix>(flow::jacobian_pattern(sys_.flow(), flow_order()));
+    sys_.flow_jacobian(w, flow_order(), *b.Jf);
+  }
+  return *b.Jf;
+}
+
+void AeroelasticDynamics::couple(const Blocks& b, const std::vector<double>& p, const double* x, double* y) const {
+  const auto nf = static_cast<Eigen::Index>(sys_.n_flow());
+  const auto ns = static_cast<Eigen::Index>(2 * sys_.n_modes());
+  // y_f += A_fs x_s;  y_s = dR_s/ds x_s + dR_s/dQ (dQ/dw_f x_f + dQ/ds x_s)
+  const Eigen::Map<const Eigen::VectorXd> xf(x, nf), xs(x + nf, ns);
+  Eigen::Map<Eigen::VectorXd>(y, nf) += b.Afs * xs;
+  const Eigen::VectorXd dQ = b.dQdw * xf + b.dQds * xs;
+  Eigen::Map<Eigen::VectorXd>(y + nf, ns) =
+      structure_state_jacobian(speed_ratio(p)) * xs + sys_.model().force_jacobian(p[0]) * dQ;
 }
 
 void AeroelasticDynamics::jacobian_times(const double* w, const std::vector<double>& p, const double* x,
@@ -192,27 +244,52 @@ void AeroelasticDynamics::jacobian_times(const double* w, const std::vector<doub
     }
     return;
   }
-  const Assembled& a = assembled(w);
-  const auto nf = static_cast<Eigen::Index>(sys_.n_flow());
-  const auto ns = static_cast<Eigen::Index>(2 * sys_.n_modes());
-  // y_f = A_ff x_f + A_fs x_s;  y_s = dR_s/ds x_s + dR_s/dQ (dQ/dw_f x_f + dQ/ds x_s)
-  a.J2.multiply(x, y);
-  const Eigen::Map<const Eigen::VectorXd> xf(x, nf), xs(x + nf, ns);
-  Eigen::Map<Eigen::VectorXd>(y, nf) += a.Afs * xs;
-  const Eigen::VectorXd dQ = a.dQdw * xf + a.dQds * xs;
-  Eigen::Map<Eigen::VectorXd>(y + nf, ns) =
-      structure_state_jacobian(speed_ratio(p)) * xs + sys_.model().force_jacobian(p[0]) * dQ;
+  const Blocks& b = blocks(w);
+  if (b.J2)
+    b.J2->multiply(x, y);
+  else
+    sys_.flow_jacobian_product(w, flow_order(), x, nullptr, y, nullptr);
+  couple(b, p, x, y);
+}
+
+void AeroelasticDynamics::jacobian_times2(const double* w, const std::vector<double>& p, const double* x1,
+                                          const double* x2, double* y1, double* y2) const {
+  if (opts_.product == CoupledProduct::MatrixFree || opts_.product == CoupledProduct::Assembled) {
+    DynamicalSystem::jacobian_times2(w, p, x1, x2, y1, y2);
+    return;
+  }
+  const Blocks& b = blocks(w);
+  sys_.flow_jacobian_product(w, flow_order(), x1, x2, y1, y2);
+  couple(b, p, x1, y1);
+  couple(b, p, x2, y2);
+}
+
+void AeroelasticDynamics::newton_jacobian_times2(const double* w, const std::vector<double>& p, const double* x1,
+                                                 const double* x2, double* y1, double* y2) const {
+  const bool dual = opts_.product == CoupledProduct::Exact || opts_.product == CoupledProduct::FirstOrder;
+  if (!dual || !opts_.float_newton_matrix) {
+    jacobian_times2(w, p, x1, x2, y1, y2);
+    return;
+  }
+  const flow::FloatBlockMatrix& J = float_flow_jacobian(w);
+  const Blocks& b = *cache_[last_];
+  J.multiply(x1, y1);
+  J.multiply(x2, y2);
+  couple(b, p, x1, y1);
+  couple(b, p, x2, y2);
 }
 
 bool AeroelasticDynamics::sparse_jacobian(const double* w, const std::vector<double>& p,
                                           stability::JacobianLevel level, Eigen::SparseMatrix<double>& A) const {
-  const Assembled& a = assembled(w);
+  const Blocks& a = blocks(w);
+  // Exact level: the product's own flow Jacobian (second order, or first for FirstOrder).
+  const int order = level == stability::JacobianLevel::Exact ? flow_order() : 1;
   flow::BlockMatrix A1;
-  if (level == stability::JacobianLevel::Approximate) {
-    A1 = flow::BlockMatrix(flow::jacobian_pattern(sys_.flow(), 1));
-    sys_.flow_jacobian(w, 1, A1);
+  if (!(a.J2 && order == 2)) {
+    A1 = flow::BlockMatrix(flow::jacobian_pattern(sys_.flow(), order));
+    sys_.flow_jacobian(w, order, A1);
   }
-  const flow::BlockMatrix& Aff = level == stability::JacobianLevel::Exact ? a.J2 : A1;
+  const flow::BlockMatrix& Aff = a.J2 && order == 2 ? *a.J2 : A1;
   const auto nf = static_cast<Eigen::Index>(sys_.n_flow());
   const auto ns = static_cast<Eigen::Index>(2 * sys_.n_modes());
   std::vector<Eigen::Triplet<double>> t;
@@ -262,7 +339,8 @@ std::unique_ptr<stability::ShiftedSolver> AeroelasticDynamics::shifted_solver(co
                                                                               Complex sigma,
                                                                               stability::JacobianLevel level) const {
   if (level == stability::JacobianLevel::Approximate)
-    return coupled_block_preconditioner(sys_, w, p[0], sigma, structure_state_jacobian(speed_ratio(p)));
+    return coupled_block_preconditioner(sys_, w, p[0], sigma, structure_state_jacobian(speed_ratio(p)),
+                                        &blocks(w).Afs);
   if (size() <= opts_.direct_limit) return stability::DynamicalSystem::shifted_solver(w, p, sigma, level);
   return std::make_unique<ExactShiftedSolver>(*this, w, p, sigma, opts_);
 }

@@ -119,6 +119,15 @@ void AeroelasticSystem::flow_jacobian(const double* w, int order, flow::FloatBlo
   flow::assemble_jacobian(flow_, w, order, A);
 }
 
+void AeroelasticSystem::flow_jacobian_product(const double* w, int order, const double* x1, const double* x2,
+                                              double* y1, double* y2) const {
+  set_structure_state(w + n_flow());
+  if (x2 == nullptr)
+    flow::jacobian_product<1>(flow_, w, order, {x1}, {y1});
+  else
+    flow::jacobian_product<2>(flow_, w, order, {x1, x2}, {y1, y2});
+}
+
 Eigen::MatrixXd AeroelasticSystem::flow_structure_block(const double* w) const {
   const int n2 = 2 * n_modes();
   const std::size_t nf = n_flow();

@@ -22,12 +22,15 @@ using Complex = std::complex<double>;
 constexpr double kPi = 3.14159265358979323846;
 
 /// Y = (A - i omega)^{-1} B column by column: GMRES on the real 2N form [[A, omega], [-omega, A]]
-/// with the block ILU of the shifted first-order Jacobian as right preconditioner.
-Eigen::MatrixXcd shifted_flow_solve(const flow::BlockMatrix& A2, const flow::FloatBlockMatrix& A1, double omega,
+/// of the float-stored A2, with the block ILU of the shifted first-order Jacobian as right
+/// preconditioner; then mixed-precision refinement: the residual from `exact` (A x for a complex
+/// x as the pair [x_re; x_im], in double), and corrections solved with A2 again, until it meets
+/// o.rel_tol (A2's rounding alone leaves about 2e-6).
+Eigen::MatrixXcd shifted_flow_solve(const flow::FloatBlockMatrix& A2, const detail::FlowShiftedIlu& pre, double omega,
                                     const Eigen::MatrixXcd& B, const TransferOptions& o, long& iterations,
+                                    const std::function<void(const double*, double*)>& exact,
                                     const Eigen::MatrixXcd* guess = nullptr) {
   const std::size_t n = static_cast<std::size_t>(A2.rows());
-  const detail::FlowShiftedIlu pre(A1, Complex(0.0, omega));
   sundials::Context ctx;
   sundials::KrylovOptions ko;
   ko.restart = o.restart;
@@ -44,7 +47,7 @@ Eigen::MatrixXcd shifted_flow_solve(const flow::BlockMatrix& A2, const flow::Flo
   };
   const auto precond = [&](const double* in, double* out) { pre.solve(in, in + n, out, out + n); };
   Eigen::MatrixXcd Y(B.rows(), B.cols());
-  std::vector<double> b(2 * n), x(2 * n);
+  std::vector<double> b(2 * n), x(2 * n), r(2 * n), dx(2 * n);
   for (Eigen::Index c = 0; c < B.cols(); ++c) {
     for (std::size_t i = 0; i < n; ++i) {
       b[i] = B(static_cast<Eigen::Index>(i), c).real();
@@ -64,10 +67,35 @@ Eigen::MatrixXcd shifted_flow_solve(const flow::BlockMatrix& A2, const flow::Flo
       its += kr.iterations;
       if (!(kr.final_residual < 0.5 * before)) break;
     }
+    double bn = 0.0;
+    for (double v : b) bn += v * v;
+    bn = std::sqrt(bn);
+    constexpr int kCorrections = 3;
+    for (int pass = 0; pass <= kCorrections && kr.converged && bn > 0.0; ++pass) {
+      exact(x.data(), r.data());
+      for (std::size_t i = 0; i < n; ++i) {
+        const double ar = r[i] + omega * x[n + i], ai = r[n + i] - omega * x[i];
+        r[i] = b[i] - ar;
+        r[n + i] = b[n + i] - ai;
+      }
+      double rn = 0.0;
+      for (double v : r) rn += v * v;
+      rn = std::sqrt(rn);
+      if (rn <= o.rel_tol * bn) break;
+      if (pass == kCorrections)
+        fail("flow solve (A_ff - {:.6g}i) y = b (column {}): the mixed-precision refinement left {:.2e} of ||b|| "
+             "after {} corrections, asked {:.0e}",
+             omega, c, rn / bn, kCorrections, o.rel_tol);
+      std::fill(dx.begin(), dx.end(), 0.0);
+      gmres.set_rel_tol(std::min(0.5, std::max(1e-3, 0.5 * o.rel_tol * bn / rn)));
+      kr = gmres.solve(apply, precond, r.data(), dx.data());
+      gmres.set_rel_tol(o.rel_tol);
+      its += kr.iterations;
+      for (std::size_t i = 0; i < 2 * n; ++i) x[i] += dx[i];
+    }
     iterations += its;
     if (!kr.converged && kr.initial_residual > 0.0) {
-      double bn = 0.0;
-      for (double v : b) bn += v * v;
+      bn *= bn;
       fail("flow solve (A_ff - {:.6g}i) y = b (column {}): GMRES({}) reached {:.2e} of ||b||, asked {:.0e}, in {} "
            "iterations, restarted from its last iterate 3 times: {}",
            omega, c, o.restart, kr.final_residual / std::sqrt(bn), o.rel_tol, its, kr.message);
@@ -81,17 +109,19 @@ Eigen::MatrixXcd shifted_flow_solve(const flow::BlockMatrix& A2, const flow::Flo
 
 AeroTransfer::AeroTransfer(const AeroelasticSystem& sys, const double* w0, double omega_min, double omega_max,
                            const TransferOptions& o, const Progress& progress)
-    : sys_(sys), opts_(o) {
+    : sys_(sys), w0_(w0, w0 + sys.size()), opts_(o) {
   AEROHOPF_CHECK(o.points >= 2, "the aerodynamic transfer table needs at least 2 frequencies, got {}", o.points);
   AEROHOPF_CHECK(omega_min >= 0.0 && omega_max > omega_min,
                  "the aerodynamic transfer table needs 0 <= omega_min < omega_max, got [{}, {}]", omega_min, omega_max);
   AEROHOPF_CHECK(o.order == 1 || o.order == 2, "the aerodynamic transfer table's Jacobian order must be 1 or 2, got {}",
                  o.order);
-  // The operator in double; the first-order Jacobian for the block ILU in float.
-  A_ = flow::BlockMatrix(flow::jacobian_pattern(sys.flow(), o.order));
+  // The operator and the first-order Jacobian for the block ILU, both stored in float (the
+  // operator's 6e-8 relative rounding moves the crossing by about 1e-7; the Hopf solve then
+  // converges on the exact products). A first-order table's operator is the ILU's matrix.
+  // Order 2 keeps only the operator and assembles the first-order Jacobian again for each
+  // frequency's block ILU (0.15 s on AGARD coarse, against 17 MB kept).
+  A_ = flow::FloatBlockMatrix(flow::jacobian_pattern(sys.flow(), o.order));
   sys.flow_jacobian(w0, o.order, A_);
-  J1_ = flow::FloatBlockMatrix(flow::jacobian_pattern(sys.flow(), 1));
-  sys.flow_jacobian(w0, 1, J1_);
   Afs_ = sys.flow_structure_block(w0);
   dQds_ = sys.force_structure_jacobian(w0);
   dQdw_ = sys.force_flow_jacobian(w0);
@@ -118,6 +148,20 @@ AeroTransfer::AeroTransfer(const AeroelasticSystem& sys, const double* w0, doubl
   }
 }
 
+std::unique_ptr<detail::FlowShiftedIlu> AeroTransfer::preconditioner(double omega) const {
+  if (opts_.order == 1) return std::make_unique<detail::FlowShiftedIlu>(A_, Complex(0.0, omega));
+  flow::FloatBlockMatrix J1(flow::jacobian_pattern(sys_.flow(), 1));
+  sys_.flow_jacobian(w0_.data(), 1, J1);
+  return std::make_unique<detail::FlowShiftedIlu>(J1, Complex(0.0, omega));
+}
+
+std::function<void(const double*, double*)> AeroTransfer::exact_product() const {
+  const std::size_t n = sys_.n_flow();
+  return [this, n](const double* in, double* out) {
+    sys_.flow_jacobian_product(w0_.data(), opts_.order, in, in + n, out, out + n);
+  };
+}
+
 Eigen::MatrixXcd AeroTransfer::evaluate(double omega) const {
   Eigen::MatrixXcd Y;
   return solve_transfer(omega, opts_, Y);
@@ -129,7 +173,8 @@ Eigen::MatrixXcd AeroTransfer::solve_transfer(double omega, const TransferOption
   const Complex iw(0.0, omega);
   // Structural motion x_s = [q; i omega q]: the flow responds to A_fs,q + i omega A_fs,qdot.
   const Eigen::MatrixXcd B = Afs_.leftCols(n).cast<Complex>() + iw * Afs_.rightCols(n).cast<Complex>();
-  Y = shifted_flow_solve(A_, J1_, omega, B, o, iterations_, Y.cols() == n ? &Y : nullptr);
+  Y = shifted_flow_solve(A_, *preconditioner(omega), omega, B, o, iterations_, exact_product(),
+                         Y.cols() == n ? &Y : nullptr);
   solves_ += static_cast<int>(n);
   const Eigen::MatrixXcd G =
       dQds_.leftCols(n).cast<Complex>() + iw * dQds_.rightCols(n).cast<Complex>() - dQdw_.cast<Complex>() * Y;
@@ -144,7 +189,7 @@ Eigen::VectorXcd AeroTransfer::flow_response(double omega, const Eigen::VectorXc
                  Afs_.cols());
   const Eigen::MatrixXcd b = Afs_.cast<Complex>() * xs;
   ++solves_;
-  return -shifted_flow_solve(A_, J1_, omega, b, opts_, iterations_).col(0);
+  return -shifted_flow_solve(A_, *preconditioner(omega), omega, b, opts_, iterations_, exact_product()).col(0);
 }
 
 Eigen::MatrixXcd AeroTransfer::at(double omega) const {

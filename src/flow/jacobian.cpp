@@ -166,6 +166,90 @@ void assemble_jacobian(const EulerSystem& sys, const double* w, int order, linal
 template void assemble_jacobian<double>(const EulerSystem&, const double*, int, BlockMatrix&);
 template void assemble_jacobian<float>(const EulerSystem&, const double*, int, FloatBlockMatrix&);
 
+template <int K>
+void jacobian_product(const EulerSystem& sys, const double* w, int order, const std::array<const double*, K>& x,
+                      const std::array<double*, K>& y) {
+  AEROHOPF_CHECK(order == 1 || order == 2, "Jacobian order must be 1 or 2, got {}", order);
+  using D = Dual<K>;
+  FlowOptions o = sys.options();
+  o.order = order;
+  sys.load_state(w);
+  const auto& g = sys.grid();
+  const std::size_t n = sys.size();
+  for (int k = 0; k < K; ++k) std::fill(y[k], y[k] + n, 0.0);
+  // Per block, every layout cell's state with its K directional derivatives: interior cells from
+  // x, ghosts through their rule (a ghost's source is always an interior cell). Order 2 keeps the
+  // primitive variables, as the residual's MUSCL reconstruction does.
+  std::vector<Cons<D>> cells;
+  for (int b = 0; b < static_cast<int>(g.blocks.size()); ++b) {
+    const grid::Ijk nc = g.blocks[b].n_cells();
+    const grid::CellLayout& lay = sys.state_field()[b].layout();
+    cells.assign(lay.size, Cons<D>{});
+    const auto seeded = [&](const double* u, std::size_t cell) {
+      Cons<D> U;
+      for (int v = 0; v < kNumVars; ++v) {
+        U[v] = D(u[v]);
+        for (int k = 0; k < K; ++k) U[v].d[k] = x[k][kNumVars * cell + v];
+      }
+      return U;
+    };
+    for (int kk = 0; kk < nc[2]; ++kk)
+      for (int j = 0; j < nc[1]; ++j)
+        for (int i = 0; i < nc[0]; ++i)
+          cells[lay.index(i, j, kk)] = seeded(sys.state_field()[b].at(i, j, kk), sys.numbering().global(b, nc, i, j, kk));
+    for (const GhostRule& r : sys.ghost_rules()[b]) {
+      const double* u = sys.state_field()[r.src_block].data().data() + kNumVars * r.src;
+      cells[r.dst] = ghost_state(r, seeded(u, r.src_cell), sys.free_stream());
+    }
+    if (order == 2)
+      for (Cons<D>& c : cells)
+        if (c[0].v != 0.0) c = to_primitive(c);  // edge and corner ghosts are never filled or used
+    const auto& geo = sys.geometry()[b];
+    const std::ptrdiff_t strides[3] = {1, static_cast<std::ptrdiff_t>(lay.stride_j),
+                                       static_cast<std::ptrdiff_t>(lay.stride_k)};
+    for (int d = 0; d < 3; ++d) {
+      const grid::Ijk& fn = geo.metrics.face_layout[d].n;
+      const std::ptrdiff_t s = strides[d];
+      for (int kk = 0; kk < fn[2]; ++kk)
+        for (int j = 0; j < fn[1]; ++j)
+          for (int i = 0; i < fn[0]; ++i) {
+            const std::size_t fidx = geo.metrics.face_layout[d].index(i, j, kk);
+            const Vec3& S = geo.metrics.face_area[d][fidx];
+            const FaceGeom f{{S[0], S[1], S[2]}, geo.face_sweep[d][fidx]};
+            const Cons<D>* c = cells.data() + static_cast<std::ptrdiff_t>(lay.index(i, j, kk));
+            const FaceKind kind = sys.face_kind(b, d, fidx);
+            const Cons<D> F = order == 1 ? face_flux(c[-2 * s], c[-s], c[0], c[s], f, o, kind)
+                                         : face_flux_prim(c[-2 * s], c[-s], c[0], c[s], f, o, kind);
+            const grid::Ijk fc{i, j, kk};
+            const auto add = [&](const grid::Ijk& cell, double sign) {
+              const std::size_t row = kNumVars * sys.numbering().global(b, nc, cell[0], cell[1], cell[2]);
+              for (int k = 0; k < K; ++k)
+                for (int v = 0; v < kNumVars; ++v) y[k][row + v] += sign * F[v].d[k];
+            };
+            if (fc[d] > 0) {
+              grid::Ijk l = fc;
+              l[d] -= 1;
+              add(l, -1.0);
+            }
+            if (fc[d] < nc[d]) add(fc, 1.0);
+          }
+    }
+  }
+  for (std::size_t c = 0; c < sys.n_cells(); ++c) {
+    const double inv = 1.0 / sys.volume(c), rate = sys.volume_rate(c);
+    for (int k = 0; k < K; ++k)
+      for (int v = 0; v < kNumVars; ++v) {
+        const std::size_t i = kNumVars * c + v;
+        y[k][i] = (y[k][i] - rate * x[k][i]) * inv;
+      }
+  }
+}
+
+template void jacobian_product<1>(const EulerSystem&, const double*, int, const std::array<const double*, 1>&,
+                                  const std::array<double*, 1>&);
+template void jacobian_product<2>(const EulerSystem&, const double*, int, const std::array<const double*, 2>&,
+                                  const std::array<double*, 2>&);
+
 namespace {
 // Relative step of the central difference; see jacobian.hpp for the choice.
 constexpr double kMatrixFreeStep = 1e-7;

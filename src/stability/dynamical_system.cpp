@@ -39,6 +39,17 @@ void DynamicalSystem::jacobian_times(const double* w, const std::vector<double>&
   for (std::size_t i = 0; i < n; ++i) y[i] = (y[i] - fm[i]) / (2.0 * h);
 }
 
+void DynamicalSystem::jacobian_times2(const double* w, const std::vector<double>& p, const double* x1,
+                                      const double* x2, double* y1, double* y2) const {
+  jacobian_times(w, p, x1, y1);
+  jacobian_times(w, p, x2, y2);
+}
+
+void DynamicalSystem::newton_jacobian_times2(const double* w, const std::vector<double>& p, const double* x1,
+                                             const double* x2, double* y1, double* y2) const {
+  jacobian_times2(w, p, x1, x2, y1, y2);
+}
+
 void DynamicalSystem::param_derivative(const double* w, const std::vector<double>& p, std::size_t k,
                                        double* df) const {
   AEROHOPF_CHECK(k < p.size(), "param_derivative: parameter index {} out of range (n_params = {})", k, p.size());

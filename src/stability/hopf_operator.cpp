@@ -1,5 +1,6 @@
-// HopfOperator: R_A, its Newton-matrix product and the bordered block preconditioner. The
-// mixed second derivatives (A P)_mu and (A P)_w dw are central differences of jacobian_times with
+// HopfOperator: R_A, its Newton-matrix product and the bordered block preconditioner. R_A uses
+// the exact products (jacobian_times2), the Newton matrix the system's Newton products
+// (newton_jacobian_times2, e.g. a float-stored Jacobian). The mixed second derivatives (A P)_mu and (A P)_w dw are central differences of jacobian_times with
 // h ~ eps^(1/3), the optimum when jacobian_times itself is exact (or accurate to ~1e-9).
 #include "hopf_operator.hpp"
 
@@ -32,7 +33,9 @@ HopfOperator::HopfOperator(const DynamicalSystem& sys, std::vector<double> p, co
                            JacobianLevel level)
     : sys_(sys), p_(std::move(p)), q_(g.q), w0_(g.w), k_(o.k_mu), n_(sys.size()),
       off_p1_(o.form == HopfForm::Full ? sys.size() : 0), full_(o.form == HopfForm::Full), level_(level) {
-  for (auto* v : {&ap1_mu_, &ap2_mu_, &r_mu_, &dw_mu_, &t1_, &t2_, &t3_, &re_, &im_, &zr_, &zi_}) v->assign(n_, 0.0);
+  for (auto* v : {&ap1_mu_, &ap2_mu_, &t1_, &t2_, &re_, &im_, &zr_, &zi_}) v->assign(n_, 0.0);
+  if (full_)
+    for (auto* v : {&r_mu_, &dw_mu_}) v->assign(n_, 0.0);
   for (auto* v : {&z_mu_, &z_om_, &b_, &z0_}) v->assign(n_, Complex(0.0, 0.0));
 }
 
@@ -74,8 +77,7 @@ void HopfOperator::residual(const double* u, double* f) {
   double* f1 = f + off_p1_;
   double* f2 = f1 + n_;
   if (full_) sys_.rhs(s.w, p_, f);
-  sys_.jacobian_times(s.w, p_, s.p1, f1);
-  sys_.jacobian_times(s.w, p_, s.p2, f2);
+  sys_.jacobian_times2(s.w, p_, s.p1, s.p2, f1, f2);
   for (std::size_t i = 0; i < n_; ++i) {
     f1[i] += s.omega * s.p2[i];
     f2[i] -= s.omega * s.p1[i];
@@ -89,14 +91,13 @@ void HopfOperator::linearise(const double* u) {
   const State s = state(u);
   const double h = fd_step * (1.0 + std::abs(s.mu));
   std::vector<double> pp = p_;
-  for (int pass = 0; pass < 2; ++pass) {
-    const double* pv = pass == 0 ? s.p1 : s.p2;
-    auto& out = pass == 0 ? ap1_mu_ : ap2_mu_;
-    pp[k_] = s.mu + h;
-    sys_.jacobian_times(s.w, pp, pv, t1_.data());
-    pp[k_] = s.mu - h;
-    sys_.jacobian_times(s.w, pp, pv, t2_.data());
-    for (std::size_t i = 0; i < n_; ++i) out[i] = (t1_[i] - t2_[i]) / (2.0 * h);
+  pp[k_] = s.mu + h;
+  sys_.jacobian_times2(s.w, pp, s.p1, s.p2, ap1_mu_.data(), ap2_mu_.data());
+  pp[k_] = s.mu - h;
+  sys_.jacobian_times2(s.w, pp, s.p1, s.p2, t1_.data(), t2_.data());
+  for (std::size_t i = 0; i < n_; ++i) {
+    ap1_mu_[i] = (ap1_mu_[i] - t1_[i]) / (2.0 * h);
+    ap2_mu_[i] = (ap2_mu_[i] - t2_[i]) / (2.0 * h);
   }
   if (full_) sys_.param_derivative(s.w, p_, k_, r_mu_.data());
   lin_u_.assign(u, u + size());
@@ -116,17 +117,15 @@ void HopfOperator::d_ap_dw(const State& s, const double* dw, double* d1, double*
   // that: 5e-4 in pitch on the Isogai slab, far outside the range where A is linear in them, and
   // (A P)_w dw was 0.3-1% off (tests/stability/test_hopf_full_cfd.cpp).
   const double h = fd_step * (1.0 + rms(s.w, n_)) / dw_max;
-  std::vector<double> wp(n_), wm(n_), tmp(n_);
+  std::vector<double> wh(n_), m1(n_), m2(n_);
+  for (std::size_t i = 0; i < n_; ++i) wh[i] = s.w[i] - h * dw[i];
+  sys_.jacobian_times2(wh.data(), p_, s.p1, s.p2, m1.data(), m2.data());
+  for (std::size_t i = 0; i < n_; ++i) wh[i] = s.w[i] + h * dw[i];
+  sys_.jacobian_times2(wh.data(), p_, s.p1, s.p2, d1, d2);
   for (std::size_t i = 0; i < n_; ++i) {
-    wp[i] = s.w[i] + h * dw[i];
-    wm[i] = s.w[i] - h * dw[i];
+    d1[i] = (d1[i] - m1[i]) / (2.0 * h);
+    d2[i] = (d2[i] - m2[i]) / (2.0 * h);
   }
-  sys_.jacobian_times(wp.data(), p_, s.p1, d1);
-  sys_.jacobian_times(wm.data(), p_, s.p1, tmp.data());
-  for (std::size_t i = 0; i < n_; ++i) d1[i] = (d1[i] - tmp[i]) / (2.0 * h);
-  sys_.jacobian_times(wp.data(), p_, s.p2, d2);
-  sys_.jacobian_times(wm.data(), p_, s.p2, tmp.data());
-  for (std::size_t i = 0; i < n_; ++i) d2[i] = (d2[i] - tmp[i]) / (2.0 * h);
 }
 
 void HopfOperator::jacobian_times(const double* u, const double* v, double* jv) {
@@ -137,8 +136,7 @@ void HopfOperator::jacobian_times(const double* u, const double* v, double* jv) 
   const double dmu = v[off_p1_ + 2 * n_], dom = v[off_p1_ + 2 * n_ + 1];
   double* j1 = jv + off_p1_;
   double* j2 = j1 + n_;
-  sys_.jacobian_times(s.w, p_, vx, j1);
-  sys_.jacobian_times(s.w, p_, vy, j2);
+  sys_.newton_jacobian_times2(s.w, p_, vx, vy, j1, j2);
   for (std::size_t i = 0; i < n_; ++i) {
     j1[i] += s.omega * vy[i] + ap1_mu_[i] * dmu + s.p2[i] * dom;
     j2[i] += -s.omega * vx[i] + ap2_mu_[i] * dmu - s.p1[i] * dom;
@@ -169,9 +167,11 @@ void HopfOperator::setup(const double* u) {
   linearise(u);
   const State s = state(u);
   pre_p_ = p_;
-  pw_.assign(s.w, s.w + n_);
-  pp1_.assign(s.p1, s.p1 + n_);
-  pp2_.assign(s.p2, s.p2 + n_);
+  if (full_) {  // the frozen point the preconditioner's d_ap_dw is taken at
+    pw_.assign(s.w, s.w + n_);
+    pp1_.assign(s.p1, s.p1 + n_);
+    pp2_.assign(s.p2, s.p2 + n_);
+  }
   pre_mu_ = s.mu;
   m_.reset();  // the old preconditioner goes before the new one is built (peak memory)
   a0_.reset();

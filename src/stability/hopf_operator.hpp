@@ -54,7 +54,7 @@ class HopfOperator {
   std::size_t k_, n_, off_p1_;
   bool full_;
   JacobianLevel level_;
-  std::vector<double> lin_u_, ap1_mu_, ap2_mu_, r_mu_, t1_, t2_, t3_;
+  std::vector<double> lin_u_, ap1_mu_, ap2_mu_, r_mu_, t1_, t2_;
   bool lin_valid_ = false;
   // preconditioner, frozen at the setup point
   std::unique_ptr<ShiftedSolver> m_, a0_;

@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include <kinsol/kinsol.h>
+
 #include "aerohopf/core/error.hpp"
 #include "aerohopf/stability/hopf_system.hpp"
 #include "hopf_operator.hpp"
@@ -123,11 +125,22 @@ HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const H
       prob.setup = [&](const double* x) { op.setup(x); };
       prob.precondition = [&](const double*, const double* r, double* z) { op.precondition(r, z); };
       sun::Context ctx;
-      const NewtonResult nr = newton_krylov(ctx, u, prob, att.newton);
-      op.unpack(u, out);
+      NewtonResult nr = newton_krylov(ctx, u, prob, att.newton);
       out.newton_steps = nr.iterations;
       out.linear_iterations = nr.linear_iterations_per_step;
       out.residual_history = nr.residual_history;
+      // A stop on a step below step_tol just above ftol (an inexact Newton matrix converges
+      // linearly and can land there) continues once from that point: one more Newton step.
+      if (!nr.converged && nr.flag == KIN_STEP_LT_STPTOL && nr.final_residual <= 100.0 * att.newton.ftol) {
+        nr = newton_krylov(ctx, u, prob, att.newton);
+        out.newton_steps += nr.iterations;
+        out.linear_iterations.insert(out.linear_iterations.end(), nr.linear_iterations_per_step.begin(),
+                                     nr.linear_iterations_per_step.end());
+        if (nr.residual_history.size() > 1)  // its first entry is the stalled point's, already there
+          out.residual_history.insert(out.residual_history.end(), nr.residual_history.begin() + 1,
+                                      nr.residual_history.end());
+      }
+      op.unpack(u, out);
       why = nr.converged ? verify(sys, p, options, out) : nr.message;
       if (nr.converged && why.empty()) {
         out.converged = true;

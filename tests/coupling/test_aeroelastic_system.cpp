@@ -1,7 +1,7 @@
 // The coupled aeroelastic system on the tiny AGARD grid with a transonic (M 0.96) flow state
 // and a deflected, moving structure: every Jacobian block, dR/dmu and the assembled coupled
 // product against central differences of the full coupled residual; the generalized forces
-// against the CVT's own virtual-work transfer.
+// against the CVT's own virtual-work transfer; the dynamics' product modes against each other.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +9,7 @@
 #include <array>
 #include <random>
 
+#include "aerohopf/coupling/aeroelastic_dynamics.hpp"
 #include "aerohopf/coupling/cvt.hpp"
 #include "aerohopf/flow/steady_solver.hpp"
 #include "aeroelastic_fixture.hpp"
@@ -224,4 +225,33 @@ TEST(AeroelasticSystem, ManyVectorRightHandSideMatchesContiguous) {
   EXPECT_NE(cs, cf + sys.n_flow());  // really separate storage
   for (std::size_t i = 0; i < sys.n_flow(); ++i) ASSERT_EQ(cf[i], ref[i]);
   for (int i = 0; i < 2 * sys.n_modes(); ++i) ASSERT_EQ(cs[i], ref[sys.n_flow() + static_cast<std::size_t>(i)]);
+}
+
+TEST(AeroelasticSystem, ProductModesOfTheDynamicsAgree) {
+  // On the deflected, moving grid (face speeds and volume rates non-zero): the dual-number
+  // product (Exact) against the assembled double Jacobian (Assembled), two routes to the same
+  // exact A x, singly and in pairs, at a speed ratio r != 1; and the float Newton matrix
+  // against both, which must differ by single-precision rounding only.
+  auto& f = fixture();
+  const auto& sys = *f.c.system;
+  const auto N = static_cast<Eigen::Index>(sys.size());
+  coupling::ShiftedSolveOptions oe, oa;
+  oa.product = coupling::CoupledProduct::Assembled;
+  const coupling::AeroelasticDynamics exact(sys, oe), assembled(sys, oa);
+  const std::vector<double> p{f.mu, 1.1};
+  const Eigen::VectorXd x1 = direction(sys, f.w, true, 7) + direction(sys, f.w, false, 8);
+  const Eigen::VectorXd x2 = direction(sys, f.w, true, 9) + direction(sys, f.w, false, 10);
+  Eigen::VectorXd a1(N), a2(N), e1(N), e2(N), s1(N), n1(N), n2(N);
+  assembled.jacobian_times2(f.w.data(), p, x1.data(), x2.data(), a1.data(), a2.data());
+  exact.jacobian_times2(f.w.data(), p, x1.data(), x2.data(), e1.data(), e2.data());
+  exact.jacobian_times(f.w.data(), p, x1.data(), s1.data());
+  exact.newton_jacobian_times2(f.w.data(), p, x1.data(), x2.data(), n1.data(), n2.data());
+  EXPECT_LT(rel_diff(e1, a1), 1e-12);
+  EXPECT_LT(rel_diff(e2, a2), 1e-12);
+  EXPECT_LT(rel_diff(s1, a1), 1e-12);
+  const double float_err = std::max(rel_diff(n1, a1), rel_diff(n2, a2));
+  std::printf("[ product] dual vs assembled %.2e, float Newton matrix vs exact %.2e\n", rel_diff(e1, a1), float_err);
+  EXPECT_LT(float_err, 1e-6);
+  EXPECT_GT(float_err, 1e-10);  // it really is the float matrix
+  EXPECT_GT(rel_diff(a1, a2), 0.1);
 }

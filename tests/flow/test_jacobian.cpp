@@ -77,16 +77,21 @@ std::vector<double> random_vector(std::size_t n, unsigned seed) {
 
 class JacobianTest : public ::testing::TestWithParam<std::tuple<FluxType, int>> {};
 
-}  // namespace
-
-TEST_P(JacobianTest, AssembledJacobianMatchesFiniteDifferences) {
-  const auto [flux, order] = GetParam();
+/// The tiny AGARD wing at M 0.9 and 2 deg with the given flux and residual order.
+EulerSystem tiny_system(FluxType flux, int order) {
   FlowOptions o;
   o.mach = 0.9;
   o.alpha_deg = 2.0;
   o.flux = flux;
   o.order = order;
-  const EulerSystem sys(grid::make_agard_wing(grid::agard_preset("tiny")), o);
+  return EulerSystem(grid::make_agard_wing(grid::agard_preset("tiny")), o);
+}
+
+}  // namespace
+
+TEST_P(JacobianTest, AssembledJacobianMatchesFiniteDifferences) {
+  const auto [flux, order] = GetParam();
+  const EulerSystem sys = tiny_system(flux, order);
   const std::vector<double> w = rough_state(sys, 3);
   BlockMatrix J(jacobian_pattern(sys, order));
   assemble_jacobian(sys, w.data(), order, J);
@@ -97,6 +102,27 @@ TEST_P(JacobianTest, AssembledJacobianMatchesFiniteDifferences) {
     const auto fd = fd_product(sys, w, x, 1e-6);
     EXPECT_LT(rel_diff(jx, fd), 1e-6) << flux_name(flux) << " order " << order;
   }
+}
+
+TEST_P(JacobianTest, DualNumberProductMatchesTheAssembledJacobian) {
+  // Two routes to A x: the assembled blocks (Dual<20> per face, chained through each ghost
+  // rule's 5x5 derivative) and the storage-free product (Dual<2> seeded with x itself, ghosts
+  // differentiated along x). Both are exact, so they agree to round-off.
+  const auto [flux, order] = GetParam();
+  const EulerSystem sys = tiny_system(flux, 2);  // the system's own order must not matter
+  const std::vector<double> w = rough_state(sys, 7);
+  BlockMatrix J(jacobian_pattern(sys, order));
+  assemble_jacobian(sys, w.data(), order, J);
+  const std::vector<double> x1 = random_vector(sys.size(), 21), x2 = random_vector(sys.size(), 22);
+  std::vector<double> j1(sys.size()), j2(sys.size()), d1(sys.size()), d2(sys.size()), e1(sys.size());
+  J.multiply(x1.data(), j1.data());
+  J.multiply(x2.data(), j2.data());
+  jacobian_product<2>(sys, w.data(), order, {x1.data(), x2.data()}, {d1.data(), d2.data()});
+  jacobian_product<1>(sys, w.data(), order, {x1.data()}, {e1.data()});
+  EXPECT_LT(rel_diff(d1, j1), 1e-12) << flux_name(flux) << " order " << order;
+  EXPECT_LT(rel_diff(d2, j2), 1e-12) << flux_name(flux) << " order " << order;
+  EXPECT_LT(rel_diff(e1, j1), 1e-12) << flux_name(flux) << " order " << order;
+  EXPECT_GT(rel_diff(d1, d2), 0.1);  // the two directions are not mixed up
 }
 
 INSTANTIATE_TEST_SUITE_P(FluxesAndOrders, JacobianTest,

@@ -7,6 +7,13 @@ namespace aerohopf {
 /// Peak resident set size of this process in MiB (getrusage ru_maxrss).
 double peak_rss_mb();
 
+/// Peak resident set size since the last reset_phase_peak() (Linux VmHWM) in MiB; -1 where the
+/// kernel does not provide it.
+double phase_peak_rss_mb();
+/// Restarts phase_peak_rss_mb() from the current resident size; false if the kernel refuses
+/// (then phase peaks are whole-process peaks).
+bool reset_phase_peak();
+
 /// Wall-clock stopwatch.
 class Stopwatch {
  public:

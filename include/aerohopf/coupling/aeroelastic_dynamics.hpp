@@ -2,9 +2,9 @@
 // The aeroelastic system as a stability::DynamicalSystem (p = {mu}), with its shifted solver:
 // (A - sigma I) for complex sigma by a block LU of [A_ff - sigma, A_fs; A_sf, A_ss - sigma] in
 // which A_ff - sigma is approximated by the block ILU(0) of the first-order flow Jacobian
-// (5 x 5 blocks for real sigma, the real 10 x 10 form [A - a, b; -b, A - a] for sigma = a + ib,
-// stored in float), and the structure enters exactly through its 2n x 2n Schur complement.
-// The Exact level wraps that preconditioner in GMRES on the exact matrix-free coupled product.
+// (5 x 5 blocks, real or complex, stored in float), and the structure enters exactly through its
+// 2n x 2n Schur complement. The Exact level wraps that preconditioner in GMRES on the exact
+// coupled product.
 #include <memory>
 
 #include "aerohopf/coupling/aeroelastic_system.hpp"
@@ -12,16 +12,24 @@
 
 namespace aerohopf::coupling {
 
-/// How A x is formed: from the assembled blocks (exact second-order A_ff, A_fs, dQ/dw_f, dQ/ds,
-/// assembled once per state w and exactly linear in x), or by the central difference of the
-/// whole coupled residual (no storage; for solves whose w changes, like the full Hopf form).
-/// FirstOrder assembles the first-order A_ff instead: the Jacobian of the first-order scheme,
-/// for the paper's first-to-second-order switching (a cheaper, more diagonally dominant Hopf
-/// problem whose solution starts the exact one).
-enum class CoupledProduct { Assembled, MatrixFree, FirstOrder };
+/// How A x is formed (jacobian_times, jacobian_times2). Every product is exactly linear in x.
+/// - Exact: the flow block by dual numbers through the second-order residual
+///   (flow::jacobian_product: exact, no stored matrix, about 2.6 residuals for two products);
+///   A_fs, dQ/dw_f and dQ/ds are assembled once per state w.
+/// - FirstOrder: the same for the first-order scheme, the paper's first-to-second-order switching
+///   (a cheaper, more diagonally dominant Hopf problem whose solution starts the exact one).
+/// - Assembled: the exact second-order A_ff assembled in double once per state (fast products;
+///   on AGARD coarse 59 MB, 2.2 kB per grid point).
+/// - MatrixFree: the central difference of the whole coupled residual (no storage; accurate to
+///   about 1e-9 relative).
+enum class CoupledProduct { Exact, FirstOrder, Assembled, MatrixFree };
 
 struct ShiftedSolveOptions {
-  CoupledProduct product = CoupledProduct::Assembled;
+  CoupledProduct product = CoupledProduct::Exact;
+  /// Exact and FirstOrder: the Newton-matrix products (newton_jacobian_times2) from the flow
+  /// Jacobian of that order assembled in float once per state (half Assembled's memory, at its
+  /// speed); false: the dual-number products (no matrix at all, about 5 times slower).
+  bool float_newton_matrix = true;
   /// Exact level up to this many unknowns: complex sparse LU of the assembled coupled matrix;
   /// above it, GMRES on the exact product with the block preconditioner.
   std::size_t direct_limit = 20000;
@@ -46,6 +54,12 @@ class AeroelasticDynamics : public stability::DynamicalSystem {
   void rhs(const double* w, const std::vector<double>& p, double* f) const override;
   /// y = A x, exact: the assembled blocks or the central difference (ShiftedSolveOptions).
   void jacobian_times(const double* w, const std::vector<double>& p, const double* x, double* y) const override;
+  /// Both products in one dual-number pass (Exact, FirstOrder).
+  void jacobian_times2(const double* w, const std::vector<double>& p, const double* x1, const double* x2, double* y1,
+                       double* y2) const override;
+  /// From the float flow Jacobian (ShiftedSolveOptions::float_newton_matrix), else jacobian_times2.
+  void newton_jacobian_times2(const double* w, const std::vector<double>& p, const double* x1, const double* x2,
+                              double* y1, double* y2) const override;
   /// dR/dmu = [0; 0; M^{-1} Q] and dR/dr = [0; 0; M^{-1}(2 K q / r^3 + C qdot / r^2)], analytic.
   void param_derivative(const double* w, const std::vector<double>& p, std::size_t k, double* df) const override;
   /// The assembled coupled Jacobian as a scalar sparse matrix (exact level: second-order A_ff;
@@ -62,23 +76,35 @@ class AeroelasticDynamics : public stability::DynamicalSystem {
   static double speed_ratio(const std::vector<double>& p) { return p.size() > 1 ? p[1] : 1.0; }
 
  private:
-  struct Assembled {
-    std::vector<double> w;  ///< the state the blocks belong to
-    flow::BlockMatrix J2;
+  /// The coupling blocks at one state w, built on first use; the flow Jacobians only when a
+  /// product mode needs them.
+  struct Blocks {
+    std::vector<double> w;
     Eigen::MatrixXd Afs, dQds;
     Eigen::SparseMatrix<double, Eigen::RowMajor> dQdw;
+    std::unique_ptr<flow::BlockMatrix> J2;        ///< Assembled
+    std::unique_ptr<flow::FloatBlockMatrix> Jf;   ///< the float Newton matrix
   };
-  const Assembled& assembled(const double* w) const;
+  const Blocks& blocks(const double* w) const;
+  const flow::FloatBlockMatrix& float_flow_jacobian(const double* w) const;
+  int flow_order() const { return opts_.product == CoupledProduct::FirstOrder ? 1 : 2; }
+  /// Completes y = A x from y_f = A_ff x_f: adds A_fs x_s to the flow rows, fills the structural ones.
+  void couple(const Blocks& b, const std::vector<double>& p, const double* x, double* y) const;
 
   const AeroelasticSystem& sys_;
   ShiftedSolveOptions opts_;
-  mutable std::unique_ptr<Assembled> cache_;
+  /// Two states' blocks: a solve at a state w whose products are taken at w +- h dw too (the
+  /// full Hopf form's (A P)_w dw) keeps w's, with its float Jacobian, in one slot.
+  mutable std::unique_ptr<Blocks> cache_[2];
+  mutable int last_ = 0;  ///< the slot used last
 };
 
 /// The block-LU preconditioner of (A - sigma I) described above, built at (w, mu); `Js` is the
-/// structure's own dR_s/ds (the speed ratio's scaling applied).
+/// structure's own dR_s/ds (the speed ratio's scaling applied), `afs` A_fs at w if the caller
+/// has it (else it is computed: 2n residuals).
 std::unique_ptr<stability::ShiftedSolver> coupled_block_preconditioner(const AeroelasticSystem& sys, const double* w,
                                                                        double mu, std::complex<double> sigma,
-                                                                       const Eigen::MatrixXd& Js);
+                                                                       const Eigen::MatrixXd& Js,
+                                                                       const Eigen::MatrixXd* afs = nullptr);
 
 }  // namespace aerohopf::coupling

@@ -57,6 +57,10 @@ class AeroelasticSystem {
   void flow_jacobian(const double* w, int order, flow::BlockMatrix& A) const;
   /// The same in float (for preconditioners: half the memory).
   void flow_jacobian(const double* w, int order, flow::FloatBlockMatrix& A) const;
+  /// y1 = A_ff x1 (and y2 = A_ff x2 if x2 is not null) for flow vectors, exact and storage-free
+  /// (flow::jacobian_product), on the grid at w's q, qdot.
+  void flow_jacobian_product(const double* w, int order, const double* x1, const double* x2, double* y1,
+                             double* y2) const;
   /// A_fs = dR_f/d(q, qdot), n_flow x 2n: 2 residuals per column (central), w_f held fixed.
   Eigen::MatrixXd flow_structure_block(const double* w) const;
   /// A_sf = dR_s/dw_f, 2n x n_flow: rows n..2n are mu M^{-1} dQ/dw_f (analytic wall-pressure

@@ -20,6 +20,7 @@
 #include <Eigen/SparseCore>
 #include <complex>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,9 +29,15 @@
 
 namespace aerohopf::coupling {
 
+namespace detail {
+class FlowShiftedIlu;
+}
+
 struct TransferOptions {
   int points = 17;   ///< Chebyshev-Lobatto frequencies on [omega_min, omega_max]
-  int restart = 40;  ///< GMRES(m) on the real 2N form of (A_ff - i omega) y = b
+  /// GMRES(m) on the real 2N form of (A_ff - i omega) y = b (AGARD coarse: 40 takes 5 % fewer
+  /// iterations in the same time, and 39 MB more)
+  int restart = 20;
   int max_iters = 2000;
   double rel_tol = 1e-9;        ///< direct evaluations (the refined crossing, the flow response)
   double table_rel_tol = 1e-6;  ///< the tabulated frequencies (interpolation errs by ~1e-3 anyway)
@@ -43,8 +50,7 @@ struct TransferOptions {
 
 /// H(i omega) of the system at the equilibrium w0, tabulated and interpolated (barycentric
 /// Chebyshev), plus the flow response to a structural motion. Keeps the flow Jacobian of the
-/// table's order and the first-order one in float (for the block-ILU preconditioner) while it
-/// lives.
+/// table's order (the operator) in float while it lives.
 class AeroTransfer {
  public:
   using Progress = std::function<void(int point, double omega, int gmres_iterations)>;
@@ -71,9 +77,14 @@ class AeroTransfer {
   /// solved to o.rel_tol from Y as it comes in (if it has n columns), and left in Y.
   Eigen::MatrixXcd solve_transfer(double omega, const TransferOptions& o, Eigen::MatrixXcd& Y) const;
 
+  /// The block ILU of the shifted first-order flow Jacobian, A_ff - i omega.
+  std::unique_ptr<detail::FlowShiftedIlu> preconditioner(double omega) const;
+  /// The exact A_ff of the table's order on a complex pair [x_re; x_im] (dual numbers, double).
+  std::function<void(const double*, double*)> exact_product() const;
+
   const AeroelasticSystem& sys_;
-  flow::BlockMatrix A_;        // the flow Jacobian of the given order: the operator
-  flow::FloatBlockMatrix J1_;  // the first-order one, for the block ILU
+  std::vector<double> w0_;
+  flow::FloatBlockMatrix A_;  // the flow Jacobian of the table's order, in float: the operator
   Eigen::MatrixXd Afs_, dQds_;
   Eigen::SparseMatrix<double, Eigen::RowMajor> dQdw_;
   TransferOptions opts_;

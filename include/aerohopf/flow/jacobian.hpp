@@ -4,6 +4,7 @@
 // through the ghost rules (boundary conditions, connections), so order 1 is the analytic
 // Jacobian of the first-order scheme and order 2 the exact Jacobian of the full second-order
 // residual, limiter included.
+#include <array>
 #include <vector>
 
 #include "aerohopf/flow/euler_system.hpp"
@@ -23,6 +24,14 @@ std::vector<std::vector<int>> jacobian_pattern(const EulerSystem& sys, int order
 /// blocks every contribution is rounded as it is added (for preconditioners).
 template <class T>
 void assemble_jacobian(const EulerSystem& sys, const double* w, int order, linalg::BlockSparseMatrix<kNumVars, T>& J);
+
+/// y_k = A x_k for K = 1 or 2 directions at once, A = dR/dw at w of the residual discretised to
+/// `order`: exact, by forward-mode dual numbers with K directions through the ghost rules and the
+/// face fluxes, with no stored matrix (one pass over the faces; about 3 residual evaluations for
+/// K = 2 on the AGARD grids). The y_k must not alias w or the x_k.
+template <int K>
+void jacobian_product(const EulerSystem& sys, const double* w, int order, const std::array<const double*, K>& x,
+                      const std::array<double*, K>& y);
 
 /// Matrix-free product A x ~ (R(w + h x) - R(w - h x)) / (2h) (METHOD.md Eq. 22) with
 /// h = 1e-7 (1 + rms(w)) / rms(x). The central difference errs by O(h^2 R''') truncation plus

@@ -39,6 +39,15 @@ class DynamicalSystem {
   /// y = A x with A = dR/dw(w, p). Default: central difference (R(w+hx) - R(w-hx)) / 2h,
   /// h = 1e-7 (1 + rms w) / rms x (y = 0 for x = 0).
   virtual void jacobian_times(const double* w, const std::vector<double>& p, const double* x, double* y) const;
+  /// y1 = A x1 and y2 = A x2 at once (the Hopf system's products with P1 and P2; a system can
+  /// share the work of the two). Default: two jacobian_times.
+  virtual void jacobian_times2(const double* w, const std::vector<double>& p, const double* x1, const double* x2,
+                               double* y1, double* y2) const;
+  /// The same two products for a Newton matrix, where A need only be accurate to about single
+  /// precision (1e-6 relative: a Newton step then loses nothing measurable), for example from a
+  /// float-stored Jacobian. Residuals must use the exact jacobian_times2. Default: jacobian_times2.
+  virtual void newton_jacobian_times2(const double* w, const std::vector<double>& p, const double* x1,
+                                      const double* x2, double* y1, double* y2) const;
   /// df = dR/dp_k (w, p). Default: central difference with h = 6e-6 (1 + |p_k|).
   virtual void param_derivative(const double* w, const std::vector<double>& p, std::size_t k, double* df) const;
   /// Optional assembled Jacobian A (scalar, column-major sparse); returns false if not provided.

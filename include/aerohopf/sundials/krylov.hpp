@@ -45,8 +45,10 @@ class KrylovSolver {
   /// rethrown (same type) after SUNDIALS returns; other SUNDIALS failures throw aerohopf::Error.
   KrylovResult solve(const Apply& a, const Apply& precond, const double* b, double* x);
 
-  /// The options given at construction.
+  /// The options given at construction (with any later set_rel_tol).
   const KrylovOptions& options() const { return options_; }
+  /// Changes the relative tolerance of later solves (keeps the workspace).
+  void set_rel_tol(double rel_tol) { options_.rel_tol = rel_tol; }
   /// System size n.
   index size() const { return n_; }
 
