@@ -438,13 +438,17 @@ void run_transient_command(const TransientArgs& a) {
 /// The Hopf point exactly as `aerohopf hopf` finds it: the eigen start's bracket, then KINSOL
 /// (after the first-order switch when hopf.first_order_start).
 stability::HopfResult hopf_point(const CaseSetup& s, const Equilibrium& eq, const std::vector<double>& p, std::size_t k,
-                                 const std::string& out) {
+                                 const std::string& out, double& start_s, double& solve_s) {
+  Stopwatch start_clock;
   const coupling::AeroelasticDynamics& dyn = *eq.dyn;
   nlohmann::json start_info;
   const stability::HopfGuess guess = bracket(s.hc, dyn, eq.w0, p, k, sweep_parameter_values(eq.model), out, start_info);
   const stability::HopfOptions ho = hopf_options(s.hc, dyn, eq.w0, p, k);
+  start_s = start_clock.seconds();
+  Stopwatch solve_clock;
   nlohmann::json first_order;
   const stability::HopfResult h = solve_flutter_point(s.hc, dyn, p, guess, ho, first_order);
+  solve_s = solve_clock.seconds();
   if (!h.converged) fail("the Hopf solve did not converge: {}", h.message);
   return h;
 }
@@ -472,7 +476,8 @@ void run_verify_command(const CaseArgs& a) {
   const std::size_t k = s.hc.sweep_speed ? 1 : 0;
   const char* name = s.hc.sweep_speed ? "U/U_ref" : "mu";
   std::vector<double> p{eq.model.mu_fixed, 1.0};
-  const stability::HopfResult h = hopf_point(s, eq, p, k, out);
+  double start_s = 0.0, solve_s = 0.0;
+  const stability::HopfResult h = hopf_point(s, eq, p, k, out, start_s, solve_s);
   const double hopf_s = clock.seconds();
   spdlog::info("verify: Hopf point {} = {:.8g}, omega = {:.8g} ({:.1f} s); transients at {} x", name, h.mu, h.omega,
                hopf_s, fmt::join(factors, ", "));
@@ -536,9 +541,16 @@ void run_verify_command(const CaseArgs& a) {
   j["runs"] = runs;
   const double mu = s.hc.sweep_speed ? p[0] : h.mu, r = s.hc.sweep_speed ? h.mu : 1.0;
   j["hopf"] = flutter_quantities(eq.model, s.fopts.mach, mu, r, h.omega);
+  // The two routes' costs: the Hopf route (set-up, steady flow, eigen start, Hopf solve) against
+  // the time-marching search (the transients), and against the Hopf solve alone.
+  const double transients_s = clock.seconds() - hopf_s;
   j["hopf_s"] = hopf_s;
+  j["eigen_start_s"] = start_s;
+  j["hopf_solve_s"] = solve_s;
+  j["transients_s"] = transients_s;
   j["wall_s"] = clock.seconds();
-  j["transient_over_hopf"] = (clock.seconds() - hopf_s) / std::max(hopf_s, 1e-300);
+  j["transient_over_hopf"] = transients_s / std::max(hopf_s, 1e-300);
+  j["transient_over_hopf_solve"] = transients_s / std::max(solve_s, 1e-300);
   write_text_atomically(out + "/verify.json", j.dump(2) + "\n");
   const int resp = s.tc.response_mode > 0 ? s.tc.response_mode : s.tc.perturb_mode;
   plot_responses(out, factors, values, name, 1 + resp);
