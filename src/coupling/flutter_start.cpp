@@ -37,13 +37,22 @@ Eigen::MatrixXcd shifted_flow_solve(const flow::FloatBlockMatrix& A2, const deta
   ko.max_iters = o.max_iters;
   ko.rel_tol = o.rel_tol;
   sundials::KrylovSolver gmres(ctx, static_cast<sundials::index>(2 * n), ko);
-  const auto apply = [&](const double* in, double* out) {
-    A2.multiply(in, out);
-    A2.multiply(in + n, out + n);
+  // The real 2N form [[A, omega], [-omega, A]]: the shift's part added to out = [A in_re; A in_im].
+  const auto add_shift = [&](const double* in, double* out) {
     for (std::size_t i = 0; i < n; ++i) {
       out[i] += omega * in[n + i];
       out[n + i] -= omega * in[i];
     }
+  };
+  const auto apply = [&](const double* in, double* out) {
+    A2.multiply(in, out);
+    A2.multiply(in + n, out + n);
+    add_shift(in, out);
+  };
+  const auto norm = [](const std::vector<double>& v) {
+    double s = 0.0;
+    for (double e : v) s += e * e;
+    return std::sqrt(s);
   };
   const auto precond = [&](const double* in, double* out) { pre.solve(in, in + n, out, out + n); };
   Eigen::MatrixXcd Y(B.rows(), B.cols());
@@ -67,20 +76,13 @@ Eigen::MatrixXcd shifted_flow_solve(const flow::FloatBlockMatrix& A2, const deta
       its += kr.iterations;
       if (!(kr.final_residual < 0.5 * before)) break;
     }
-    double bn = 0.0;
-    for (double v : b) bn += v * v;
-    bn = std::sqrt(bn);
+    const double bn = norm(b);
     constexpr int kCorrections = 3;
     for (int pass = 0; pass <= kCorrections && kr.converged && bn > 0.0; ++pass) {
       exact(x.data(), r.data());
-      for (std::size_t i = 0; i < n; ++i) {
-        const double ar = r[i] + omega * x[n + i], ai = r[n + i] - omega * x[i];
-        r[i] = b[i] - ar;
-        r[n + i] = b[n + i] - ai;
-      }
-      double rn = 0.0;
-      for (double v : r) rn += v * v;
-      rn = std::sqrt(rn);
+      add_shift(x.data(), r.data());
+      for (std::size_t i = 0; i < 2 * n; ++i) r[i] = b[i] - r[i];
+      const double rn = norm(r);
       if (rn <= o.rel_tol * bn) break;
       if (pass == kCorrections)
         fail("flow solve (A_ff - {:.6g}i) y = b (column {}): the mixed-precision refinement left {:.2e} of ||b|| "
@@ -95,10 +97,9 @@ Eigen::MatrixXcd shifted_flow_solve(const flow::FloatBlockMatrix& A2, const deta
     }
     iterations += its;
     if (!kr.converged && kr.initial_residual > 0.0) {
-      bn *= bn;
       fail("flow solve (A_ff - {:.6g}i) y = b (column {}): GMRES({}) reached {:.2e} of ||b||, asked {:.0e}, in {} "
            "iterations, restarted from its last iterate 3 times: {}",
-           omega, c, o.restart, kr.final_residual / std::sqrt(bn), o.rel_tol, its, kr.message);
+           omega, c, o.restart, kr.final_residual / bn, o.rel_tol, its, kr.message);
     }
     for (std::size_t i = 0; i < n; ++i) Y(static_cast<Eigen::Index>(i), c) = Complex(x[i], x[n + i]);
   }
