@@ -32,7 +32,7 @@ aerohopf_module(linalg
 target_include_directories(aerohopf_linalg PRIVATE ${AEROHOPF_KLU_INCLUDE_DIR})
 
 aerohopf_module(sundials
-  SOURCES sundials/context.cpp sundials/nvector.cpp sundials/krylov.cpp
+  SOURCES sundials/context.cpp sundials/nvector.cpp sundials/krylov.cpp sundials/float_gmres.cpp
   PUBLIC_DEPS aerohopf::core SUNDIALS::generic_shared SUNDIALS::nvecserial_shared
               SUNDIALS::nvecmanyvector_shared SUNDIALS::sunmatrixsparse_shared
               SUNDIALS::sunlinsolspgmr_shared SUNDIALS::sunlinsolspfgmr_shared

@@ -70,6 +70,8 @@ HopfCase read_hopf_case(const CaseFile& cf) {
       hs.get_choice("newton_products", "float_jacobian", {"float_jacobian", "dual"}) == "float_jacobian";
   h.krylov_dim = hs.get_int("krylov_dim", h.krylov_dim, 5, 1000);
   h.max_restarts = hs.get_int("krylov_restarts", h.max_restarts, 0, 100);
+  h.float_basis = hs.get_choice("krylov_basis", "float", {"float", "double"}) == "float";
+  h.transfer.float_basis = h.float_basis;
   h.eig.krylov_dim = hs.get_int("eigen_krylov_dim", 30, 4, 500);
   h.eig.n_wanted = hs.get_int("eigen_wanted", 4, 1, 50);
   h.tol = hs.get_double("tolerance", 1e-10, 1e-14, 1e-2);
@@ -287,6 +289,7 @@ stability::HopfOptions hopf_options(const HopfCase& hc, const coupling::Aeroelas
   ho.newton.ftol = ho.newton.step_tol = hc.tol;
   ho.newton.krylov_dim = hc.krylov_dim;
   ho.newton.max_restarts = hc.max_restarts;
+  if (hc.float_basis) ho.newton.krylov = stability::NewtonOptions::Krylov::FloatGmres;
   // The reduced form holds w0 fixed; allow the residual the steady solve actually reached.
   std::vector<double> r0(dyn.size());
   dyn.rhs(w0.data(), p, r0.data());
@@ -370,6 +373,7 @@ void run_hopf(const CaseArgs& a) {
                hc.pitch_plunge ? "pitch-plunge" : "wing", fopts.mach, sys->flow().n_cells(), sys->n_modes(),
                hc.sweep_speed ? "the speed ratio" : "mu", hc.start, hc.end);
 
+  memory_probe("model built");
   // The rigid steady flow (symmetric case: it is the equilibrium for every mu and speed).
   std::vector<double> wf;
   const std::vector<double> w0 = steady_equilibrium(*sys, wf, sopts);
@@ -381,12 +385,15 @@ void run_hopf(const CaseArgs& a) {
   std::vector<double> p{mu_fixed, 1.0};
   const std::vector<double> values = sweep_parameter_values(model);
   nlohmann::json start_info;
+  memory_probe("steady state done");
   const double steady_peak = phase_peak_rss_mb();
   const bool phases = reset_phase_peak();
   const stability::HopfGuess guess = bracket(hc, dyn, w0, p, k, values, out, start_info);
   const double sweep_s = clock.seconds() - steady_s;
+  memory_probe("eigen start done");
   const double start_peak = phase_peak_rss_mb();
   reset_phase_peak();
+  memory_probe("Hopf stage start");
 
   const stability::HopfOptions ho = hopf_options(hc, dyn, w0, p, k);
   Stopwatch hopf_clock;

@@ -37,6 +37,7 @@ struct HopfCase {
   std::string preconditioner = "auto";
   coupling::ShiftedSolveOptions dynamics;  // how the Newton matrix's products are formed (hopf.newton_products)
   int krylov_dim = 30, max_restarts = 4;  // the Newton steps' GMRES
+  bool float_basis = true;                // its Krylov basis in single precision (hopf.krylov_basis)
   bool first_order_start = false;  // also implied by transfer.order = 1 (hopf.transfer_order)
   double tol = 1e-10;
 };

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/core/resources.hpp"
 #include "commands.hpp"
 
 namespace aerohopf::app {
@@ -63,6 +64,12 @@ int main(int argc, char** argv) {
   }
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
   spdlog::set_level(quiet ? spdlog::level::warn : verbose ? spdlog::level::debug : spdlog::level::info);
+  if (verbose) {
+    aerohopf::set_memory_probe([](const char* where) {
+      spdlog::debug("memory at {}: resident {:.1f} MiB, phase peak {:.1f} MiB", where, aerohopf::current_rss_mb(),
+                    aerohopf::phase_peak_rss_mb());
+    });
+  }
   try {
     for (const auto& c : commands)
       if (c.cli->parsed()) c.run();

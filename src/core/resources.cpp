@@ -13,11 +13,13 @@ double peak_rss_mb() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux reports KiB
 }
 
-double phase_peak_rss_mb() {
+namespace {
+
+double status_mb(const char* field) {
   std::ifstream in("/proc/self/status");
   std::string key;
   while (in >> key) {
-    if (key == "VmHWM:") {
+    if (key == field) {
       double kib = 0.0;
       in >> kib;
       return kib / 1024.0;
@@ -26,6 +28,22 @@ double phase_peak_rss_mb() {
   }
   return -1.0;
 }
+
+}  // namespace
+
+double current_rss_mb() { return status_mb("VmRSS:"); }
+
+double phase_peak_rss_mb() { return status_mb("VmHWM:"); }
+
+namespace {
+MemoryProbe g_probe = nullptr;
+}  // namespace
+
+void memory_probe(const char* where) {
+  if (g_probe != nullptr) g_probe(where);
+}
+
+void set_memory_probe(MemoryProbe probe) { g_probe = probe; }
 
 bool reset_phase_peak() {
   std::ofstream out("/proc/self/clear_refs");

@@ -127,16 +127,20 @@ class ExactShiftedSolver : public stability::ShiftedSolver {
     // residual estimate from the true residual; restarting from the current x (the true
     // residual) refines it.
     sundials::KrylovResult kr = gmres.solve(apply, precond, b.data(), x.data());
+    const double b_norm = kr.initial_residual;  // x starts at 0
+    int iterations = kr.iterations, solves = 1;
     for (int refine = 0; refine < 4 && !kr.converged; ++refine) {
       const double before = kr.final_residual;
       kr = gmres.solve(apply, precond, b.data(), x.data());
+      iterations += kr.iterations;
+      ++solves;
       if (!(kr.final_residual < 0.5 * before)) break;
     }
     if (!kr.converged)
-      fail("exact shifted solve (A - ({:.6g} + {:.6g}i) I) z = r: GMRES({}) reached {:.2e} of {:.0e} relative in {} "
-           "iterations: {}",
-           sigma_.real(), sigma_.imag(), ko_.restart, kr.final_residual / std::max(kr.initial_residual, 1e-300),
-           ko_.rel_tol, kr.iterations, kr.message);
+      fail("exact shifted solve (A - ({:.6g} + {:.6g}i) I) z = r: GMRES({}) reduced the residual to {:.2e} of ||r||, "
+           "asked {:.0e}, in {} iterations over {} solves, each restarted from the last one's iterate; the last: {}",
+           sigma_.real(), sigma_.imag(), ko_.restart, kr.final_residual / std::max(b_norm, 1e-300), ko_.rel_tol,
+           iterations, solves, kr.message);
     std::copy(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n), z_re);
     std::copy(x.begin() + static_cast<std::ptrdiff_t>(n), x.end(), z_im);
   }

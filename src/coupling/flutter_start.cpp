@@ -36,6 +36,7 @@ Eigen::MatrixXcd shifted_flow_solve(const flow::FloatBlockMatrix& A2, const deta
   ko.restart = o.restart;
   ko.max_iters = o.max_iters;
   ko.rel_tol = o.rel_tol;
+  if (o.float_basis) ko.method = sundials::KrylovOptions::Method::FloatGmres;
   sundials::KrylovSolver gmres(ctx, static_cast<sundials::index>(2 * n), ko);
   // The real 2N form [[A, omega], [-omega, A]]: the shift's part added to out = [A in_re; A in_im].
   const auto add_shift = [&](const double* in, double* out) {
@@ -152,6 +153,8 @@ AeroTransfer::AeroTransfer(const AeroelasticSystem& sys, const double* w0, doubl
 std::unique_ptr<detail::FlowShiftedIlu> AeroTransfer::preconditioner(double omega) const {
   if (opts_.order == 1) return std::make_unique<detail::FlowShiftedIlu>(A_, Complex(0.0, omega));
   flow::FloatBlockMatrix J1(flow::jacobian_pattern(sys_.flow(), 1));
+  // (The second-order operator's own blocks on this stencil instead: GMRES(20) stalls at 0.97 of
+  // ||b|| on AGARD coarse at the lowest table frequency. The first-order Jacobian it is.)
   sys_.flow_jacobian(w0_.data(), 1, J1);
   return std::make_unique<detail::FlowShiftedIlu>(J1, Complex(0.0, omega));
 }

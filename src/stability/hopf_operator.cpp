@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/core/resources.hpp"
 
 namespace aerohopf::stability::detail {
 
@@ -173,6 +174,7 @@ void HopfOperator::setup(const double* u) {
     pp2_.assign(s.p2, s.p2 + n_);
   }
   pre_mu_ = s.mu;
+  memory_probe("Hopf preconditioner setup");
   m_.reset();  // the old preconditioner goes before the new one is built (peak memory)
   a0_.reset();
   m_ = sys_.shifted_solver(s.w, p_, Complex(0.0, s.omega), level_);
@@ -212,6 +214,7 @@ void HopfOperator::setup(const double* u) {
   s_inv_[0][1] = -sm[0][1] / det;
   s_inv_[1][0] = -sm[1][0] / det;
   s_inv_[1][1] = sm[0][0] / det;
+  memory_probe("Hopf preconditioner built");
 }
 
 void HopfOperator::precondition(const double* r, double* z) {

@@ -8,6 +8,7 @@
 #include <kinsol/kinsol.h>
 
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/core/resources.hpp"
 #include "aerohopf/stability/hopf_system.hpp"
 #include "hopf_operator.hpp"
 
@@ -119,6 +120,7 @@ HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const H
     try {
       detail::HopfOperator op(sys, p, guess, options, att.level);
       std::vector<double> u = op.pack(guess);
+      memory_probe("Hopf operator allocated");
       NewtonProblem prob;
       prob.residual = [&](const double* x, double* f) { op.residual(x, f); };
       prob.jacobian_times = [&](const double* x, const double* v, double* jv) { op.jacobian_times(x, v, jv); };
@@ -129,10 +131,18 @@ HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const H
       out.newton_steps = nr.iterations;
       out.linear_iterations = nr.linear_iterations_per_step;
       out.residual_history = nr.residual_history;
-      // A stop on a step below step_tol just above ftol (an inexact Newton matrix converges
-      // linearly and can land there) continues once from that point: one more Newton step.
-      if (!nr.converged && nr.flag == KIN_STEP_LT_STPTOL && nr.final_residual <= 100.0 * att.newton.ftol) {
-        nr = newton_krylov(ctx, u, prob, att.newton);
+      // A stop on a step below step_tol just above ftol continues from that point, with linear
+      // solves to 1e-4: the step that is still needed is below step_tol (the iterate is already
+      // that close), and the Eisenstat-Walker forcing term after a stalled step is near 1, so a
+      // plain restart takes one loose step and stalls again (AGARD coarse at M 0.678: 2.2e-10
+      // against 1e-10 asked, from a p-k start that matched the Hopf point to 8 digits).
+      for (int more = 0; more < 2 && !nr.converged && nr.flag == KIN_STEP_LT_STPTOL &&
+                         nr.final_residual <= 100.0 * att.newton.ftol;
+           ++more) {
+        NewtonOptions tight = att.newton;
+        tight.forcing = NewtonOptions::Forcing::Constant;
+        tight.eta = 1e-4;
+        nr = newton_krylov(ctx, u, prob, tight);
         out.newton_steps += nr.iterations;
         out.linear_iterations.insert(out.linear_iterations.end(), nr.linear_iterations_per_step.begin(),
                                      nr.linear_iterations_per_step.end());

@@ -15,6 +15,8 @@
 #include <memory>
 
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/core/resources.hpp"
+#include "aerohopf/sundials/float_gmres.hpp"
 #include "aerohopf/sundials/nvector.hpp"
 #include "aerohopf/sundials/trampoline.hpp"
 
@@ -69,6 +71,7 @@ struct Session {
       last_f_norm = scaled_max(f.data());
     }
     result->residual_history.push_back(last_f_norm);
+    memory_probe("Newton step start");
   }
 };
 
@@ -145,6 +148,11 @@ const char* flag_meaning(int flag) {
 
 SUNLinearSolver make_krylov(N_Vector tmpl, const NewtonOptions& o, bool precond, SUNContext ctx) {
   const int pretype = precond ? SUN_PREC_RIGHT : SUN_PREC_NONE;
+  if (o.krylov == NewtonOptions::Krylov::FloatGmres) {
+    SUNLinearSolver ls = sun::make_float_gmres(tmpl, pretype, o.krylov_dim, ctx);
+    sun::float_gmres_set_max_restarts(ls, o.max_restarts);
+    return ls;
+  }
   SUNLinearSolver ls = o.krylov == NewtonOptions::Krylov::Gmres ? SUNLinSol_SPGMR(tmpl, pretype, o.krylov_dim, ctx)
                                                                  : SUNLinSol_SPFGMR(tmpl, pretype, o.krylov_dim, ctx);
   if (ls == nullptr) fail("newton_krylov: could not create the Krylov solver (dimension {})", o.krylov_dim);
@@ -276,11 +284,13 @@ NewtonResult newton_krylov(sun::Context& ctx, std::vector<double>& u, const Newt
   check(KINSetJacTimesVecFn(s.mem, jtimes_fn), "KINSetJacTimesVecFn");
   if (precond) check(KINSetPreconditioner(s.mem, psetup_fn, psolve_fn), "KINSetPreconditioner");
   configure(s.mem, options);
+  memory_probe("Newton solver allocated");
 
   result.flag = KINSol(s.mem, u_view.get(), options.line_search ? KIN_LINESEARCH : KIN_NONE, us_view.get(), fs_view.get());
   result.flag_name = kinsol_flag_name(result.flag);
   if (result.flag < 0 && s.guard.has_pending()) s.guard.rethrow_if_failed();
   s.guard.clear();
+  memory_probe("Newton solve returned");
   summarise(s, u, options, result);
   return result;
 }

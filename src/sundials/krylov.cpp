@@ -17,6 +17,7 @@
 #include <string>
 
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/sundials/float_gmres.hpp"
 #include "aerohopf/sundials/trampoline.hpp"
 
 namespace aerohopf::sundials {
@@ -50,7 +51,12 @@ double norm2(const double* v, index n) {
 }
 
 const char* method_name(KrylovOptions::Method m) {
-  return m == KrylovOptions::Method::Gmres ? "GMRES" : "FGMRES";
+  switch (m) {
+    case KrylovOptions::Method::Gmres: return "GMRES";
+    case KrylovOptions::Method::Fgmres: return "FGMRES";
+    case KrylovOptions::Method::FloatGmres: return "float-basis GMRES";
+  }
+  return "?";
 }
 
 const char* flag_name(int flag) {
@@ -115,7 +121,10 @@ KrylovSolver::KrylovSolver(Context& ctx, index n, KrylovOptions options) : n_(n)
   const int maxl = std::min(options.restart, options.max_iters);
   const int restarts = (options.max_iters + maxl - 1) / maxl - 1;
   const int gstype = options.classical_gs ? SUN_CLASSICAL_GS : SUN_MODIFIED_GS;
-  if (options.method == KrylovOptions::Method::Gmres) {
+  if (options.method == KrylovOptions::Method::FloatGmres) {
+    solver_.reset(make_float_gmres(template_.get(), SUN_PREC_RIGHT, maxl, ctx));
+    check(float_gmres_set_max_restarts(solver_.get(), restarts), "float_gmres_set_max_restarts");
+  } else if (options.method == KrylovOptions::Method::Gmres) {
     solver_.reset(SUNLinSol_SPGMR(template_.get(), SUN_PREC_RIGHT, maxl, ctx));
     if (!solver_) fail("KrylovSolver: SUNLinSol_SPGMR failed (n = {}, restart = {})", n, maxl);
     check(SUNLinSol_SPGMRSetMaxRestarts(solver_.get(), restarts), "SUNLinSol_SPGMRSetMaxRestarts");
@@ -145,9 +154,11 @@ int KrylovSolver::run_sundials(const Apply& a, const Apply& precond, const doubl
   call.precond = precond ? &precond : nullptr;
   SUNLinearSolver s = solver_.get();
   const int pretype = precond ? SUN_PREC_RIGHT : SUN_PREC_NONE;
-  check(options_.method == KrylovOptions::Method::Gmres ? SUNLinSol_SPGMRSetPrecType(s, pretype)
-                                                         : SUNLinSol_SPFGMRSetPrecType(s, pretype),
-        "SetPrecType");
+  switch (options_.method) {
+    case KrylovOptions::Method::Gmres: check(SUNLinSol_SPGMRSetPrecType(s, pretype), "SetPrecType"); break;
+    case KrylovOptions::Method::Fgmres: check(SUNLinSol_SPFGMRSetPrecType(s, pretype), "SetPrecType"); break;
+    case KrylovOptions::Method::FloatGmres: check(float_gmres_set_prec_type(s, pretype), "SetPrecType"); break;
+  }
   check(SUNLinSolSetATimes(s, &call, atimes), "SUNLinSolSetATimes");
   check(SUNLinSolSetPreconditioner(s, &call, nullptr, precond ? psolve : nullptr), "SUNLinSolSetPreconditioner");
   check(SUNLinSolSetZeroGuess(s, zero_guess ? SUNTRUE : SUNFALSE), "SUNLinSolSetZeroGuess");

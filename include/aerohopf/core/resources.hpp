@@ -7,6 +7,14 @@ namespace aerohopf {
 /// Peak resident set size of this process in MiB (getrusage ru_maxrss).
 double peak_rss_mb();
 
+/// Current resident set size of this process in MiB (Linux VmRSS); -1 where unavailable.
+double current_rss_mb();
+/// A named point of interest for memory accounting: calls the probe set by set_memory_probe
+/// (the command-line tool logs the resident and phase-peak sizes there with -v); no-op by default.
+void memory_probe(const char* where);
+using MemoryProbe = void (*)(const char* where);
+void set_memory_probe(MemoryProbe probe);
+
 /// Peak resident set size since the last reset_phase_peak() (Linux VmHWM) in MiB; -1 where the
 /// kernel does not provide it.
 double phase_peak_rss_mb();

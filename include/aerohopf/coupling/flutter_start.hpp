@@ -39,6 +39,7 @@ struct TransferOptions {
   /// iterations in the same time, and 39 MB more)
   int restart = 20;
   int max_iters = 2000;
+  bool float_basis = true;      ///< the GMRES basis in single precision (sundials/float_gmres.hpp)
   double rel_tol = 1e-9;        ///< direct evaluations (the refined crossing, the flow response)
   double table_rel_tol = 1e-6;  ///< the tabulated frequencies (interpolation errs by ~1e-3 anyway)
   /// The flow Jacobian H is built from: 2, the exact second-order one (H is then exact on the

@@ -28,7 +28,9 @@ struct NewtonOptions {
   double step_tol = 1e-10;  ///< on KINSOL's scaled step max_i |du_i| / (|u_i| + 1 / D_u,i)
   bool line_search = false;  ///< KIN_LINESEARCH instead of KIN_NONE (full Newton steps)
   int max_setup_calls = 10;  ///< Newton steps between preconditioner setups (KINSetMaxSetupCalls)
-  enum class Krylov { Gmres, Fgmres } krylov = Krylov::Gmres;
+  /// SPGMR, SPFGMR, or GMRES with a single-precision basis (sundials/float_gmres.hpp: half the
+  /// basis memory; each restart from the true residual).
+  enum class Krylov { Gmres, Fgmres, FloatGmres } krylov = Krylov::Gmres;
   int krylov_dim = 30;   ///< GMRES restart length
   int max_restarts = 2;  ///< GMRES restarts per linear solve
   /// Linear tolerance ||F + J du|| <= eta ||F||: Eisenstat-Walker choice 2 (quadratic
