@@ -62,6 +62,7 @@ HopfCase read_hopf_case(const CaseFile& cf) {
   h.pk.refine_evaluations = hs.get_int("refine_evaluations", h.pk.refine_evaluations, 0, 20);
   h.transfer.order = hs.get_int("transfer_order", h.transfer.order, 1, 2);
   h.transfer.restart = hs.get_int("transfer_restart", h.transfer.restart, 5, 1000);
+  h.transfer.rel_tol = hs.get_double("transfer_tolerance", h.transfer.rel_tol, 1e-13, 1e-3);
   h.first_order_start = hs.get_bool("first_order_start", h.transfer.order == 1);
   if (h.transfer.order == 1 && !h.first_order_start)
     fail("{}: hopf.transfer_order = 1 finds the first-order system's Hopf point, so it needs first_order_start",
