@@ -2,7 +2,7 @@
 # Boundary benchmark (issue 6): the wall time of the whole AGARD 445.6 flutter boundary
 # (examples/agard445, `aerohopf trace`, M 0.50-1.14 on `coarse` unless presets are given) divided
 # by one steady solve at M 0.96 on the same grid, measured in one run of this script. Writes
-# bench/results/trace_agard.json: points, wall time, the ratio, the first point's share (the p-k
+# bench/results/trace_agard_<preset>.json: points, wall time, the ratio, the first point's share (the p-k
 # eigen start) and the later points' mean cost in steady-solve equivalents.
 # Usage: bench/trace_bench.sh [build dir] [preset]   (e.g. build/release tiny)
 set -euo pipefail

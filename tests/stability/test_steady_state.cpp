@@ -69,5 +69,34 @@ TEST(SteadyState, FailureIsReportedNotThrown) {
   EXPECT_NE(r.message.find("KIN_MAXITER_REACHED"), std::string::npos) << r.message;
 }
 
+// KINSOL with the float-basis GMRES (its scaling vectors set to f_scale): the same Newton steps and
+// the same equilibrium as with SPGMR, on a problem whose residual scales differ by 100.
+TEST(SteadyState, FloatBasisGmresTakesSpgmrsNewtonSteps) {
+  BrusselatorConfig c;
+  c.n_interior = 200;
+  const Brusselator sys(c);
+  const std::vector<double> p{2.0, 4.5};
+  std::vector<double> w = sys.equilibrium(p);
+  for (std::size_t i = 0; i < w.size(); ++i) w[i] += 0.8 * std::sin(0.2 * static_cast<double>(i));
+  SteadyStateResult r[2];
+  for (int k = 0; k < 2; ++k) {
+    SteadyStateOptions o;
+    o.newton.krylov = k == 0 ? NewtonOptions::Krylov::Gmres : NewtonOptions::Krylov::FloatGmres;
+    o.newton.krylov_dim = 15;
+    o.newton.max_setup_calls = 50;  // the preconditioner of the first iterate throughout: more GMRES work
+    o.newton.f_scale.assign(sys.size(), 1.0);
+    for (std::size_t i = 0; i < sys.size(); i += 2) o.newton.f_scale[i] = 1e-2;
+    r[k] = solve_steady_state(sys, w, p, o);
+    ASSERT_TRUE(r[k].converged) << k << ": " << r[k].message;
+    EXPECT_LT(max_error(r[k].w, sys.equilibrium(p)), 1e-10);
+  }
+  std::cout << "SPGMR: " << r[0].newton.iterations << " steps, " << r[0].newton.linear_iterations
+            << " GMRES; float basis: " << r[1].newton.iterations << " steps, " << r[1].newton.linear_iterations << "\n";
+  EXPECT_GE(r[0].newton.linear_iterations, 2 * r[0].newton.iterations);  // the Krylov solves did work
+  EXPECT_EQ(r[1].newton.iterations, r[0].newton.iterations);
+  EXPECT_NEAR(static_cast<double>(r[1].newton.linear_iterations), static_cast<double>(r[0].newton.linear_iterations),
+              0.1 * static_cast<double>(r[0].newton.linear_iterations) + 1.0);
+}
+
 }  // namespace
 }  // namespace aerohopf::stability
