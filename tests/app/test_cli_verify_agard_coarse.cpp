@@ -1,9 +1,9 @@
 // The time-marching flutter search against the Hopf point on AGARD 445.6, coarse grid (label
-// `long`): `aerohopf verify` at M 0.96 (the default case) and at M 0.678, CVODE transients of 5
-// periods at 0.95 and 1.05 times the critical density ratio. The damping changes sign across the
-// Hopf point, and the neutral density ratio and frequency interpolated from the two transients
-// agree with it. Measured: M 0.96, mu -0.45 %, omega -0.12 %; M 0.678, mu -0.94 %, omega -1.08 %;
-// about 50 minutes per Mach number on one core.
+// `long`): `aerohopf verify` at M 0.96 (the default case: CVODE transients of 5 periods at 0.95
+// and 1.05 times the critical density ratio) and at M 0.678 (at 0.98 and 1.02). The damping changes
+// sign across the Hopf point, and the neutral density ratio and frequency interpolated from the
+// two transients agree with it. Measured: M 0.96, mu -0.45 %, omega -0.12 %; M 0.678, mu -0.042 %,
+// omega -0.007 %; about 40-50 minutes per Mach number on one core.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -45,9 +45,10 @@ TEST(CliVerifyAgard, CoarseTransonicNeutralPointMatchesTheHopfPoint) { check_ver
 
 TEST(CliVerifyAgard, CoarseSubsonicNeutralPointMatchesTheHopfPoint) {
   // M 0.678 at the tunnel's speed there (a = 341.25 m/s, METHOD.md section 5). The growth rate is
-  // curved in mu here (-6.96e-3 at 0.95 mu*, +1.02e-2 at 1.05 mu*), so the straight line through
-  // the two runs crosses zero at 0.991 mu*, and the frequency taken with the same weight is 1.1 %
-  // low; at the midpoint weight it would be 0.2 % low. That is the linear interpolation's error
-  // over the 10 % bracket, not a disagreement of the two routes.
-  check_verify("verify_agard_068", " --set flow.mach=0.678 --set aeroelastic.speed_m_s=231.37", 0.015);
+  // curved in mu here (-6.96e-3 at 0.95 mu*, +1.02e-2 at 1.05 mu*): over that 10 % bracket the
+  // straight line crosses zero at 0.991 mu*, and the frequency, which rises by 0.93 % per 1 % of mu
+  // on this branch, comes out 1.1 % low. Over the 4 % bracket used here the interpolation error is
+  // below the transients' own: -0.042 % and -0.007 % measured.
+  check_verify("verify_agard_068",
+               " --set flow.mach=0.678 --set aeroelastic.speed_m_s=231.37 --set 'verify.factors=[0.98,1.02]'", 0.005);
 }
