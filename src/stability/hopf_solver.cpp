@@ -131,14 +131,16 @@ HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const H
       out.newton_steps = nr.iterations;
       out.linear_iterations = nr.linear_iterations_per_step;
       out.residual_history = nr.residual_history;
-      // A stop on a step below step_tol just above ftol continues from that point, with linear
-      // solves to 1e-4: the step that is still needed is below step_tol (the iterate is already
-      // that close), and the Eisenstat-Walker forcing term after a stalled step is near 1, so a
-      // plain restart takes one loose step and stalls again (AGARD coarse at M 0.678: 2.2e-10
-      // against 1e-10 asked, from a p-k start that matched the Hopf point to 8 digits).
-      for (int more = 0; more < 2 && !nr.converged && nr.flag == KIN_STEP_LT_STPTOL &&
-                         nr.final_residual <= 100.0 * att.newton.ftol;
-           ++more) {
+      // A stop on a step below step_tol with the residual still above ftol continues from that
+      // point, with linear solves to 1e-4, while each continuation at least halves the residual.
+      // The step still needed can be below step_tol when the start is already that close (the
+      // p-k start matches the Hopf point to 1e-8), and the Eisenstat-Walker forcing term after a
+      // stalled step is near 1, so a plain restart takes one loose step and stalls again. AGARD
+      // coarse: M 0.678 stalled at 2.2e-10, M 0.5 at 1.5e-7 after one step of 9e-11.
+      double before = nr.final_residual;
+      for (int more = 0; more < 4 && !nr.converged && nr.flag == KIN_STEP_LT_STPTOL; ++more) {
+        if (more > 0 && !(nr.final_residual < 0.5 * before)) break;
+        before = nr.final_residual;
         NewtonOptions tight = att.newton;
         tight.forcing = NewtonOptions::Forcing::Constant;
         tight.eta = 1e-4;
