@@ -67,6 +67,8 @@ HopfCase read_hopf_case(const CaseFile& cf) {
   if (h.transfer.order == 1 && !h.first_order_start)
     fail("{}: hopf.transfer_order = 1 finds the first-order system's Hopf point, so it needs first_order_start",
          hs.where("first_order_start"));
+  h.dynamics.direct_limit = static_cast<std::size_t>(
+      hs.get_int("direct_limit", static_cast<int>(h.dynamics.direct_limit), 0, 100000000));
   h.dynamics.float_newton_matrix =
       hs.get_choice("newton_products", "float_jacobian", {"float_jacobian", "dual"}) == "float_jacobian";
   h.krylov_dim = hs.get_int("krylov_dim", h.krylov_dim, 5, 1000);
@@ -299,7 +301,14 @@ stability::HopfOptions hopf_options(const HopfCase& hc, const coupling::Aeroelas
   ho.equilibrium_tol = std::max(ho.equilibrium_tol, 2.0 * worst);
   // auto: the exact (sparse LU) preconditioner on small systems only; its fill grows fast in 3D.
   const bool exact = hc.preconditioner == "exact" || (hc.preconditioner == "auto" && dyn.size() <= 5000);
+  // The exact level of the Hopf preconditioner needs the sparse LU (stability::HopfOptions::retry_level).
+  const bool direct = dyn.size() <= hc.dynamics.direct_limit;
+  if (exact && !direct)
+    fail("hopf.preconditioner = \"exact\" needs the sparse LU of A - i omega I, but the system has {} unknowns, more "
+         "than hopf.direct_limit = {}: raise the limit (memory!) or use \"approximate\"",
+         dyn.size(), hc.dynamics.direct_limit);
   ho.preconditioner_level = exact ? stability::JacobianLevel::Exact : stability::JacobianLevel::Approximate;
+  ho.retry_level = direct ? stability::JacobianLevel::Exact : stability::JacobianLevel::Approximate;
   return ho;
 }
 

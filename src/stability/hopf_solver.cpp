@@ -108,7 +108,9 @@ HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const H
   }
   std::vector<Attempt> ladder{{options.newton, options.preconditioner_level, "full Newton steps"}};
   if (options.retry) {
-    Attempt a{options.newton, JacobianLevel::Exact, "line search, exact shifted solver refreshed every step"};
+    Attempt a{options.newton, options.retry_level,
+              options.retry_level == JacobianLevel::Exact ? "line search, exact shifted solver refreshed every step"
+                                                          : "line search, preconditioner refreshed every step"};
     a.newton.line_search = true;
     a.newton.max_setup_calls = 1;
     ladder.push_back(a);

@@ -76,6 +76,9 @@ TEST(CliHopf, BadInputIsAOneLineError) {
   EXPECT_NE(out.find("speed, mu"), std::string::npos) << out;
   EXPECT_EQ(run_cli(c + " --set pitch_plunge.r_alpha2=1.0", &out), 2);
   EXPECT_NE(out.find("r_alpha2"), std::string::npos) << out;
+  // The exact Hopf preconditioner needs the sparse LU: refused above hopf.direct_limit.
+  EXPECT_EQ(run_cli(c + " --set hopf.preconditioner=exact --set hopf.direct_limit=100", &out), 2);
+  EXPECT_NE(out.find("hopf.direct_limit = 100"), std::string::npos) << out;
   // A sweep that never crosses says so and writes no hopf.json.
   const std::string dir = scratch_dir("cli_hopf_nocross");
   EXPECT_EQ(run_cli("hopf " + source_path("examples/isogai/isogai.toml") + " --out " + dir + kSmall +

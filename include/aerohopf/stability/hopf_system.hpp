@@ -30,11 +30,17 @@ struct HopfOptions {
   HopfForm form = HopfForm::Reduced;
   std::size_t k_mu = 0;   ///< which parameter is mu
   NewtonOptions newton;   ///< tolerances, Krylov method; the first attempt uses full Newton steps
-  /// Jacobian of the shifted solver used as preconditioner in the first attempt (a retry uses Exact).
+  /// Jacobian of the shifted solver used as preconditioner in the first attempt.
   JacobianLevel preconditioner_level = JacobianLevel::Approximate;
-  /// After a failed attempt, retry from the guess with line search, the preconditioner refreshed at
-  /// the current (w, mu, omega) every step, and the exact Jacobian.
+  /// After a failed attempt, retry from the guess with line search and the preconditioner
+  /// refreshed at the current (w, mu, omega) every step, at retry_level.
   bool retry = true;
+  /// Exact needs a shifted solver that stays usable as A - i omega I becomes singular at the
+  /// Hopf point (a sparse LU: its huge solution along the null vector is what the bordering
+  /// removes). An iterative "exact" solve cannot give that solution: GMRES stalls at the
+  /// right-hand side's null-vector component (AGARD tiny with the iterative exact solver:
+  /// 1.0 of ||r|| after 2400 iterations). Use Approximate for systems without a direct solver.
+  JacobianLevel retry_level = JacobianLevel::Exact;
   double equilibrium_tol = 1e-8;  ///< reduced form: ||R(w0, mu)||_inf allowed at the start and the end
   double min_omega = 1e-8;        ///< |omega| below this is a real eigenvalue (a fold), not a Hopf point
 };
