@@ -279,9 +279,11 @@ std::vector<double> steady_equilibrium(const coupling::AeroelasticSystem& sys, s
     wf.assign(flow.size(), 0.0);
     flow.set_free_stream(wf.data());
   }
+  Stopwatch clock;
   const flow::SteadyResult st = flow::solve_steady(flow, wf, sopts, {});
   if (!st.converged) fail("the steady flow at M = {} did not converge: {}", flow.options().mach, st.message);
-  spdlog::info("steady flow at M = {}: {:.1f} orders in {} steps", flow.options().mach, st.drop_orders, st.steps);
+  spdlog::info("steady flow at M = {}: {:.1f} orders in {} steps ({:.1f} s)", flow.options().mach, st.drop_orders, st.steps,
+               clock.seconds());
   return sys.rest_state(&wf);
 }
 

@@ -215,7 +215,14 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
     g.q = s.q;
     g.mu = s.value + a * (s.value - s.prev_value);
     g.omega = s.omega + a * (s.omega - s.prev_omega);
+    Stopwatch hopf_clock;
     h = stability::solve_hopf(dyn, p, g, hopf_options(model.hc, dyn, w0, p, k));
+    if (spdlog::should_log(spdlog::level::debug)) {
+      std::string hist;
+      for (double r : h.residual_history) hist += fmt::format(" {:.1e}", r);
+      spdlog::debug("trace: M {:.4f}: Hopf solve {:.1f} s, {} attempt(s), Newton residuals{}", mach, hopf_clock.seconds(),
+                    h.attempts, hist);
+    }
     if (!h.converged) {
       why = h.message;
       return false;
