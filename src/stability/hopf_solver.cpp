@@ -106,9 +106,14 @@ HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const H
       return out;
     }
   }
-  std::vector<Attempt> ladder{{options.newton, options.preconditioner_level, "full Newton steps"}};
+  // KINSOL stops at ftol: the step to 1e-3 ftol that it would take next is at the round-off floor
+  // (AGARD coarse M 0.96: 3.7e-13 -> 1.6e-13 for 98 of the solve's 259 GMRES iterations); a last
+  // step above step_tol is caught below and continued.
+  NewtonOptions newton = options.newton;
+  newton.stop_at_ftol = true;
+  std::vector<Attempt> ladder{{newton, options.preconditioner_level, "full Newton steps"}};
   if (options.retry) {
-    Attempt a{options.newton, options.retry_level,
+    Attempt a{newton, options.retry_level,
               options.retry_level == JacobianLevel::Exact ? "line search, exact shifted solver refreshed every step"
                                                           : "line search, preconditioner refreshed every step"};
     a.newton.line_search = true;
@@ -133,19 +138,22 @@ HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const H
       out.newton_steps = nr.iterations;
       out.linear_iterations = nr.linear_iterations_per_step;
       out.residual_history = nr.residual_history;
-      // A stop on a step below step_tol with the residual still above ftol continues from that
-      // point, with linear solves to 1e-4, while each continuation at least halves the residual.
+      // A stop on a step below step_tol with the residual still above ftol, or at ftol after a step
+      // above step_tol, continues from that point, with linear solves to 1e-4, while each
+      // continuation at least halves the residual.
       // The step still needed can be below step_tol when the start is already that close (the
       // p-k start matches the Hopf point to 1e-8), and the Eisenstat-Walker forcing term after a
       // stalled step is near 1, so a plain restart takes one loose step and stalls again. AGARD
       // coarse: M 0.678 stalled at 2.2e-10, M 0.5 at 1.5e-7 after one step of 9e-11.
       double before = nr.final_residual;
-      for (int more = 0; more < 4 && !nr.converged && nr.flag == KIN_STEP_LT_STPTOL; ++more) {
+      for (int more = 0; more < 4 && !nr.converged && (nr.flag == KIN_STEP_LT_STPTOL || nr.flag == KIN_SUCCESS);
+           ++more) {
         if (more > 0 && !(nr.final_residual < 0.5 * before)) break;
         before = nr.final_residual;
         NewtonOptions tight = att.newton;
         tight.forcing = NewtonOptions::Forcing::Constant;
         tight.eta = 1e-4;
+        tight.stop_at_ftol = false;  // from a point already at ftol: at least one more step
         nr = newton_krylov(ctx, u, prob, tight);
         out.newton_steps += nr.iterations;
         out.linear_iterations.insert(out.linear_iterations.end(), nr.linear_iterations_per_step.begin(),

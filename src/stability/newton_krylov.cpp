@@ -175,7 +175,7 @@ SUNLinearSolver make_krylov(N_Vector tmpl, const NewtonOptions& o, bool precond,
 
 void configure(void* mem, const NewtonOptions& o) {
   check(KINSetNumMaxIters(mem, o.max_iters), "KINSetNumMaxIters");
-  check(KINSetFuncNormTol(mem, 1e-3 * o.ftol), "KINSetFuncNormTol");
+  check(KINSetFuncNormTol(mem, o.stop_at_ftol ? o.ftol : 1e-3 * o.ftol), "KINSetFuncNormTol");
   check(KINSetScaledStepTol(mem, o.step_tol), "KINSetScaledStepTol");
   check(KINSetMaxSetupCalls(mem, o.max_setup_calls), "KINSetMaxSetupCalls");
   if (o.forcing == NewtonOptions::Forcing::Constant) {

@@ -38,6 +38,10 @@ struct NewtonOptions {
   enum class Forcing { EisenstatWalker, Constant } forcing = Forcing::EisenstatWalker;
   double eta = 1e-4;
   std::vector<double> u_scale, f_scale;  ///< D_u, D_F; empty: ones
+  /// KINSOL stops as soon as ||D_F F||_inf <= ftol; the result is then converged only if that
+  /// last step was also <= step_tol (the caller continues otherwise). Default: KINSOL goes on to
+  /// 1e-3 ftol, or to a step below step_tol, which near round-off costs a step that gains nothing.
+  bool stop_at_ftol = false;
 };
 
 struct NewtonResult {
