@@ -46,7 +46,7 @@ aerohopf_module(structure
 
 aerohopf_module(flow
   SOURCES flow/flux.cpp flow/flow_options.cpp flow/geometry.cpp flow/ghosts.cpp flow/euler_system.cpp
-          flow/jacobian.cpp flow/steady_solver.cpp flow/forces.cpp
+          flow/jacobian.cpp flow/steady_solver.cpp flow/forces.cpp flow/grid_derivative.cpp
   PUBLIC_DEPS aerohopf::grid aerohopf::linalg aerohopf::sundials)
 
 # Generic stability core (issue 5): DynamicalSystem, eigen start, Hopf system, steady state.

@@ -22,16 +22,17 @@ using detail::FlowShiftedIlu;
 class CoupledBlockPreconditioner : public stability::ShiftedSolver {
  public:
   CoupledBlockPreconditioner(const AeroelasticSystem& sys, const double* w, double mu, Complex sigma,
-                             const Eigen::MatrixXd& Js, const Eigen::MatrixXd* afs)
+                             const Eigen::MatrixXd& Js, const Eigen::MatrixXd* afs, const Eigen::MatrixXd* dqds)
       : nf_(sys.n_flow()), ns_(2 * sys.n_modes()) {
     {
       flow::FloatBlockMatrix A(flow::jacobian_pattern(sys.flow(), 1));
       sys.flow_jacobian(w, 1, A);
       flow_ = std::make_unique<FlowShiftedIlu>(A, sigma);
     }
-    Eigen::MatrixXd own;
-    if (afs == nullptr) own = sys.flow_structure_block(w);
-    const Eigen::MatrixXd& Afs = afs ? *afs : own;
+    Eigen::MatrixXd own_afs, own_dqds;
+    if (afs == nullptr || dqds == nullptr) sys.structure_derivatives(w, &own_afs, &own_dqds);
+    const Eigen::MatrixXd& Afs = afs && dqds ? *afs : own_afs;
+    const Eigen::MatrixXd& dQds = afs && dqds ? *dqds : own_dqds;
     asf_ = sys.structure_flow_block(w, mu);
     // Y = (A_ff - sigma)^{-1} A_fs, column by column, kept in float (the preconditioner's own
     // accuracy is far coarser).
@@ -46,7 +47,7 @@ class CoupledBlockPreconditioner : public stability::ShiftedSolver {
       AsfY.col(c) = (asf_ * cr).cast<Complex>() + Complex(0.0, 1.0) * (asf_ * ci).cast<Complex>();
     }
     // S = (A_ss - sigma) - A_sf Y.
-    Eigen::MatrixXcd S = (Js + sys.model().force_jacobian(mu) * sys.force_structure_jacobian(w)).cast<Complex>();
+    Eigen::MatrixXcd S = (Js + sys.model().force_jacobian(mu) * dQds).cast<Complex>();
     S.diagonal().array() -= sigma;
     S -= AsfY;
     schur_ = Eigen::PartialPivLU<Eigen::MatrixXcd>(S);
@@ -160,8 +161,9 @@ class ExactShiftedSolver : public stability::ShiftedSolver {
 
 std::unique_ptr<stability::ShiftedSolver> coupled_block_preconditioner(const AeroelasticSystem& sys, const double* w,
                                                                        double mu, Complex sigma, const Eigen::MatrixXd& Js,
-                                                                       const Eigen::MatrixXd* afs) {
-  return std::make_unique<CoupledBlockPreconditioner>(sys, w, mu, sigma, Js, afs);
+                                                                       const Eigen::MatrixXd* afs,
+                                                                       const Eigen::MatrixXd* dqds) {
+  return std::make_unique<CoupledBlockPreconditioner>(sys, w, mu, sigma, Js, afs, dqds);
 }
 
 Eigen::MatrixXd AeroelasticDynamics::structure_state_jacobian(double r) const {
@@ -200,9 +202,8 @@ const AeroelasticDynamics::Blocks& AeroelasticDynamics::blocks(const double* w) 
   cache_[v].reset();  // before the new blocks are built: never more than two sets alive
   auto c = std::make_unique<Blocks>();
   c->w.assign(w, w + n);
-  c->Afs = sys_.flow_structure_block(w);
+  sys_.structure_derivatives(w, &c->Afs, &c->dQds);
   c->dQdw = sys_.force_flow_jacobian(w);
-  c->dQds = sys_.force_structure_jacobian(w);
   if (opts_.product == CoupledProduct::Assembled) {
     c->J2 = std::make_unique<flow::BlockMatrix>(flow::jacobian_pattern(sys_.flow(), 2));
     sys_.flow_jacobian(w, 2, *c->J2);
@@ -344,7 +345,7 @@ std::unique_ptr<stability::ShiftedSolver> AeroelasticDynamics::shifted_solver(co
                                                                               stability::JacobianLevel level) const {
   if (level == stability::JacobianLevel::Approximate)
     return coupled_block_preconditioner(sys_, w, p[0], sigma, structure_state_jacobian(speed_ratio(p)),
-                                        &blocks(w).Afs);
+                                        &blocks(w).Afs, &blocks(w).dQds);
   if (size() <= opts_.direct_limit) return stability::DynamicalSystem::shifted_solver(w, p, sigma, level);
   return std::make_unique<ExactShiftedSolver>(*this, w, p, sigma, opts_);
 }

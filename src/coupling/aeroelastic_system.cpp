@@ -7,6 +7,7 @@
 #include <nvector/nvector_manyvector.h>
 
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/flow/grid_derivative.hpp"
 
 namespace aerohopf::coupling {
 
@@ -30,10 +31,6 @@ std::vector<double> AeroelasticSystem::rest_state(const std::vector<double>* w_f
     flow_.set_free_stream(w.data());
   }
   return w;
-}
-
-double AeroelasticSystem::structure_step(int m) const {
-  return 1e-6 / std::max(motion_.max_surface_displacement(m), 1e-300);
 }
 
 void AeroelasticSystem::set_structure_state(const double* s) const {
@@ -129,23 +126,41 @@ void AeroelasticSystem::flow_jacobian_product(const double* w, int order, const 
 }
 
 Eigen::MatrixXd AeroelasticSystem::flow_structure_block(const double* w) const {
-  const int n2 = 2 * n_modes();
-  const std::size_t nf = n_flow();
-  Eigen::MatrixXd A(static_cast<Eigen::Index>(nf), n2);
-  std::vector<double> s(w + nf, w + nf + n2), rp(nf), rm(nf);
-  for (int c = 0; c < n2; ++c) {
-    const double h = structure_step(c % n_modes());
-    s[c] += h;
-    set_structure_state(s.data());
-    flow_.residual(w, rp.data());
-    s[c] -= 2.0 * h;
-    set_structure_state(s.data());
-    flow_.residual(w, rm.data());
-    s[c] += h;
-    for (std::size_t i = 0; i < nf; ++i) A(static_cast<Eigen::Index>(i), c) = (rp[i] - rm[i]) / (2.0 * h);
-  }
-  set_structure_state(s.data());
+  Eigen::MatrixXd A;
+  structure_derivatives(w, &A, nullptr);
   return A;
+}
+
+void AeroelasticSystem::structure_derivatives(const double* w, Eigen::MatrixXd* Afs, Eigen::MatrixXd* dQds) const {
+  const int n = n_modes(), n2 = 2 * n;
+  const std::size_t nf = n_flow();
+  set_structure_state(w + nf);
+  if (Afs) Afs->resize(static_cast<Eigen::Index>(nf), n2);
+  if (dQds) dQds->resize(n, n2);
+  // Column c moves the grid along mode c's field: its points for q_c (c < n), its point
+  // velocities for qdot_(c - n).
+  const auto direction = [&](int c) {
+    flow::GridDirection d;
+    (c < n ? d.dx : d.dv) = &motion_.mode_field(c % n);
+    return d;
+  };
+  std::vector<double> r0(Afs ? 0 : nf), r1(Afs ? 0 : nf);
+  std::vector<Vec3> f0, f1;
+  const auto store = [&](int c, const std::vector<Vec3>& f) {
+    if (dQds) dQds->col(c) = forces_.evaluate(f);
+  };
+  for (int c = 0; c < n2; c += 2) {
+    double* y0 = Afs ? Afs->col(c).data() : r0.data();
+    std::vector<Vec3>* q0 = dQds ? &f0 : nullptr;
+    if (c + 1 < n2) {
+      double* y1 = Afs ? Afs->col(c + 1).data() : r1.data();
+      flow::grid_derivative<2>(flow_, w, v_, {direction(c), direction(c + 1)}, {y0, y1}, {q0, dQds ? &f1 : nullptr});
+      if (dQds) store(c + 1, f1);
+    } else {
+      flow::grid_derivative<1>(flow_, w, v_, {direction(c)}, {y0}, {q0});
+    }
+    if (dQds) store(c, f0);
+  }
 }
 
 Eigen::SparseMatrix<double, Eigen::RowMajor> AeroelasticSystem::force_flow_jacobian(const double* w) const {
@@ -154,22 +169,8 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> AeroelasticSystem::force_flow_jacob
 }
 
 Eigen::MatrixXd AeroelasticSystem::force_structure_jacobian(const double* w) const {
-  const int n = n_modes(), n2 = 2 * n;
-  const std::size_t nf = n_flow();
-  std::vector<double> s(w + nf, w + nf + n2);
-  Eigen::MatrixXd dQ(n, n2);
-  for (int c = 0; c < n2; ++c) {
-    const double h = structure_step(c % n);
-    s[c] += h;
-    set_structure_state(s.data());
-    const Eigen::VectorXd qp = forces_.evaluate(flow::wall_faces(flow_, w));
-    s[c] -= 2.0 * h;
-    set_structure_state(s.data());
-    const Eigen::VectorXd qm = forces_.evaluate(flow::wall_faces(flow_, w));
-    s[c] += h;
-    dQ.col(c) = (qp - qm) / (2.0 * h);
-  }
-  set_structure_state(s.data());
+  Eigen::MatrixXd dQ;
+  structure_derivatives(w, nullptr, &dQ);
   return dQ;
 }
 

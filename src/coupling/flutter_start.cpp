@@ -124,8 +124,7 @@ AeroTransfer::AeroTransfer(const AeroelasticSystem& sys, const double* w0, doubl
   // frequency's block ILU (0.15 s on AGARD coarse, against 17 MB kept).
   A_ = flow::FloatBlockMatrix(flow::jacobian_pattern(sys.flow(), o.order));
   sys.flow_jacobian(w0, o.order, A_);
-  Afs_ = sys.flow_structure_block(w0);
-  dQds_ = sys.force_structure_jacobian(w0);
+  sys.structure_derivatives(w0, &Afs_, &dQds_);
   dQdw_ = sys.force_flow_jacobian(w0);
   // Chebyshev-Lobatto nodes, ascending, and their barycentric weights (-1)^j, halved at the ends.
   // The effective H's damping part Im G / omega has no value at omega = 0: the table then starts

@@ -42,6 +42,15 @@ Eigen::VectorXd GeneralizedForces::evaluate(const std::vector<flow::WallFace>& f
   return Q;
 }
 
+Eigen::VectorXd GeneralizedForces::evaluate(const std::vector<Vec3>& face_forces) const {
+  AEROHOPF_CHECK(static_cast<int>(face_forces.size()) == n_faces(), "generalized forces: {} wall faces, expected {}",
+                 face_forces.size(), n_faces());
+  Eigen::VectorXd Q = Eigen::VectorXd::Zero(n_modes());
+  for (int m = 0; m < n_modes(); ++m)
+    for (std::size_t f = 0; f < face_forces.size(); ++f) Q[m] += face_forces[f].dot(weights_[m][f]);
+  return Q;
+}
+
 Eigen::SparseMatrix<double, Eigen::RowMajor> GeneralizedForces::flow_jacobian(const flow::EulerSystem& sys,
                                                                             const double* w) const {
   const std::vector<flow::WallPressureGradient> grads = flow::wall_pressure_gradients(sys, w);

@@ -1,25 +1,10 @@
 #include "aerohopf/flow/geometry.hpp"
 
+#include "aerohopf/flow/geometry_kernels.hpp"
+
 namespace aerohopf::flow {
 
 using grid::operator+;
-
-namespace {
-
-/// The swept-volume rate of the bilinear face x0 x1 x2 x3 (cyclic) with vertex velocities v0..v3.
-/// Bilinear patch x(s,t) = a + B s + C t + D s t; xdot has the same form. Integrating
-/// xdot . (x_s x x_t) over the unit square exactly:
-inline double sweep_kernel(const Vec3& x0, const Vec3& x1, const Vec3& x2, const Vec3& x3, const Vec3& v0,
-                           const Vec3& v1, const Vec3& v2, const Vec3& v3) {
-  const Vec3 B = x1 - x0, C = x3 - x0, D = x2 - x1 - x3 + x0;
-  const Vec3 Bd = v1 - v0, Cd = v3 - v0, Dd = v2 - v1 - v3 + v0;
-  const Vec3 bc = B.cross(C), bd = B.cross(D), dc = D.cross(C);
-  const Vec3 S = bc + 0.5 * bd + 0.5 * dc;
-  return v0.dot(S) + Bd.dot(0.5 * bc + bd / 3.0 + 0.25 * dc) + Cd.dot(0.5 * bc + 0.25 * bd + dc / 3.0) +
-         Dd.dot(0.25 * bc + (bd + dc) / 6.0);
-}
-
-}  // namespace
 
 double face_sweep_rate(const grid::Block& b, const std::vector<Vec3>& v, int d, const grid::Ijk& p) {
   grid::Ijk e1{0, 0, 0}, e2{0, 0, 0};

@@ -255,3 +255,58 @@ TEST(AeroelasticSystem, ProductModesOfTheDynamicsAgree) {
   EXPECT_GT(float_err, 1e-10);  // it really is the float matrix
   EXPECT_GT(rel_diff(a1, a2), 0.1);
 }
+
+TEST(AeroelasticSystem, ExactStructureDerivativesAreTheLimitOfCentralDifferences) {
+  // A_fs and dQ/d(q, qdot) by dual numbers through the grid against central differences of the
+  // flow residual and the generalized forces, at fixed w_f: the differences' error must fall as
+  // h^2 towards the exact values (observed order 2) until round-off takes over.
+  auto& f = fixture();
+  const auto& sys = *f.c.system;
+  const int n = sys.n_modes(), n2 = 2 * n;
+  const auto nf = static_cast<Eigen::Index>(sys.n_flow());
+  Eigen::MatrixXd Afs, dQ;
+  sys.structure_derivatives(f.w.data(), &Afs, &dQ);
+  const auto central = [&](double h, Eigen::MatrixXd& A, Eigen::MatrixXd& Q) {
+    A.resize(nf, n2);
+    Q.resize(n, n2);
+    std::vector<double> w = f.w;
+    Eigen::VectorXd rp(nf), rm(nf);
+    for (int c = 0; c < n2; ++c) {
+      const double step = h / sys.motion().max_surface_displacement(c % n);
+      double& s = w[sys.n_flow() + static_cast<std::size_t>(c)];
+      const double s0 = s;
+      s = s0 + step;
+      sys.set_structure_state(w.data() + sys.n_flow());
+      sys.flow().residual(w.data(), rp.data());
+      const Eigen::VectorXd qp = sys.generalized_forces(w.data());
+      s = s0 - step;
+      sys.set_structure_state(w.data() + sys.n_flow());
+      sys.flow().residual(w.data(), rm.data());
+      const Eigen::VectorXd qm = sys.generalized_forces(w.data());
+      s = s0;
+      A.col(c) = (rp - rm) / (2.0 * step);
+      Q.col(c) = (qp - qm) / (2.0 * step);
+    }
+    sys.set_structure_state(w.data() + sys.n_flow());
+  };
+  // Relative errors of the q and the qdot columns and of dQ at each step.
+  const auto errors = [&](double h) {
+    Eigen::MatrixXd A, Q;
+    central(h, A, Q);
+    const std::array<double, 3> e{(A - Afs).leftCols(n).norm() / Afs.leftCols(n).norm(),
+                                  (A - Afs).rightCols(n).norm() / Afs.rightCols(n).norm(),
+                                  (Q - dQ).norm() / dQ.norm()};
+    std::printf("[ grid derivative] h %.0e: A_fs(q) %.3e, A_fs(qdot) %.3e, dQ %.3e\n", h, e[0], e[1], e[2]);
+    return e;
+  };
+  const auto e4 = errors(1e-4), e5 = errors(1e-5), e6 = errors(1e-6);
+  for (int part = 0; part < 2; ++part) {
+    // Measured: A_fs(q) 2.0e-5, 1.9e-7, 1.9e-9; A_fs(qdot) 1.3e-6, 1.3e-8, 5.5e-10 (round-off).
+    EXPECT_NEAR(std::log10(e4[part] / e5[part]), 2.0, 0.1) << (part ? "qdot" : "q");
+    if (part == 0) EXPECT_NEAR(std::log10(e5[part] / e6[part]), 2.0, 0.1);
+    EXPECT_LT(e6[part], 5e-9);
+  }
+  // The forces' dependence on the grid is nearly polynomial: every step agrees to round-off.
+  EXPECT_LT(std::max({e4[2], e5[2]}), 1e-9);
+  EXPECT_GT(dQ.norm(), 0.0);
+}

@@ -100,11 +100,12 @@ class AeroelasticDynamics : public stability::DynamicalSystem {
 };
 
 /// The block-LU preconditioner of (A - sigma I) described above, built at (w, mu); `Js` is the
-/// structure's own dR_s/ds (the speed ratio's scaling applied), `afs` A_fs at w if the caller
-/// has it (else it is computed: 2n residuals).
+/// structure's own dR_s/ds (the speed ratio's scaling applied), `afs` and `dqds` A_fs and
+/// dQ/d(q, qdot) at w if the caller has them (else both are computed, about 2.5 n residuals).
 std::unique_ptr<stability::ShiftedSolver> coupled_block_preconditioner(const AeroelasticSystem& sys, const double* w,
                                                                        double mu, std::complex<double> sigma,
                                                                        const Eigen::MatrixXd& Js,
-                                                                       const Eigen::MatrixXd* afs = nullptr);
+                                                                       const Eigen::MatrixXd* afs = nullptr,
+                                                                       const Eigen::MatrixXd* dqds = nullptr);
 
 }  // namespace aerohopf::coupling

@@ -61,23 +61,23 @@ class AeroelasticSystem {
   /// (flow::jacobian_product), on the grid at w's q, qdot.
   void flow_jacobian_product(const double* w, int order, const double* x1, const double* x2, double* y1,
                              double* y2) const;
-  /// A_fs = dR_f/d(q, qdot), n_flow x 2n: 2 residuals per column (central), w_f held fixed.
+  /// A_fs = dR_f/d(q, qdot), n_flow x 2n, w_f held fixed: exact (flow::grid_derivative along
+  /// the mode fields G_m, as positions for q and as velocities for qdot).
   Eigen::MatrixXd flow_structure_block(const double* w) const;
+  /// A_fs and dQ/d(q, qdot) (either may be null) from the same passes: about 2.5 residual
+  /// evaluations per pair of columns.
+  void structure_derivatives(const double* w, Eigen::MatrixXd* Afs, Eigen::MatrixXd* dQds) const;
   /// A_sf = dR_s/dw_f, 2n x n_flow: rows n..2n are mu M^{-1} dQ/dw_f (analytic wall-pressure
   /// gradients through the virtual-work weights); rows 0..n are zero.
   Eigen::SparseMatrix<double, Eigen::RowMajor> structure_flow_block(const double* w, double mu) const;
   /// A_ss = dR_s/d(q, qdot), 2n x 2n: [[0, I], [M^{-1}(-K + mu dQ/dq), M^{-1}(-C + mu dQ/dqdot)]],
-  /// the force derivatives (normal rotation, wall speed) by central differences at fixed w_f.
+  /// the force derivatives (normal rotation, wall speed) exact at fixed w_f.
   Eigen::MatrixXd structure_block(const double* w, double mu) const;
 
-  /// dQ/dw_f (n x n_flow, analytic) and dQ/d(q, qdot) (n x 2n, central differences at fixed
-  /// w_f): the force derivatives the two structural blocks are made of.
+  /// dQ/dw_f (n x n_flow, analytic) and dQ/d(q, qdot) (n x 2n, exact, at fixed w_f): the force
+  /// derivatives the two structural blocks are made of.
   Eigen::SparseMatrix<double, Eigen::RowMajor> force_flow_jacobian(const double* w) const;
   Eigen::MatrixXd force_structure_jacobian(const double* w) const;
-
-  /// Step of the central differences in q and qdot of mode m: 1e-6 grid units of largest
-  /// surface displacement.
-  double structure_step(int m) const;
 
  private:
   mutable flow::EulerSystem flow_;

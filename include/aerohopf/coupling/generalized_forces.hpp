@@ -25,6 +25,9 @@ class GeneralizedForces {
 
   /// Q from wall faces in flow::wall_faces() order.
   Eigen::VectorXd evaluate(const std::vector<flow::WallFace>& faces) const;
+  /// Q from the face force vectors alone (wall_faces() order): the map is linear, so this also
+  /// takes force derivatives (flow::grid_derivative) to dQ.
+  Eigen::VectorXd evaluate(const std::vector<Vec3>& face_forces) const;
   /// dQ / dw_f at w (w_f only; the grid as currently set in sys): n_modes x (5 n_cells).
   Eigen::SparseMatrix<double, Eigen::RowMajor> flow_jacobian(const flow::EulerSystem& sys, const double* w) const;
 

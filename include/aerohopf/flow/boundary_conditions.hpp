@@ -9,8 +9,8 @@ namespace aerohopf::flow {
 
 /// Mirror image of interior state U in a wall moving with normal speed vn: the normal velocity
 /// relative to the wall changes sign, density, pressure and tangential velocity are kept.
-template <class T>
-Cons<T> wall_ghost(const Cons<T>& U, const double n[3], double vn) {
+template <class T, class G>
+Cons<T> wall_ghost(const Cons<T>& U, const G* n, const G& vn) {
   const T un = (U[1] * n[0] + U[2] * n[1] + U[3] * n[2]) / U[0] - vn;
   const T dm = 2.0 * U[0] * un;  // momentum change rho * 2 (u.n - vn)
   Cons<T> g = U;
@@ -24,8 +24,8 @@ Cons<T> wall_ghost(const Cons<T>& U, const double n[3], double vn) {
 /// Characteristic far field (Riemann invariants normal to the boundary, relative to a boundary
 /// moving with normal speed vn): the outgoing invariant from the interior, the incoming one from
 /// the free stream, and entropy and tangential velocity from the upwind side (smoothly blended).
-template <class T>
-Cons<T> farfield_ghost(const Cons<T>& U, const Cons<double>& Uinf, const double n[3], double vn) {
+template <class T, class G>
+Cons<T> farfield_ghost(const Cons<T>& U, const Cons<double>& Uinf, const G* n, const G& vn) {
   using std::pow;
   using std::sqrt;
   const Cons<T> Pi = to_primitive(U);
@@ -33,11 +33,11 @@ Cons<T> farfield_ghost(const Cons<T>& U, const Cons<double>& Uinf, const double 
   const T ci = sqrt(kGamma * Pi[4] / Pi[0]);
   const double cf = std::sqrt(kGamma * Pf[4] / Pf[0]);
   const T uni = Pi[1] * n[0] + Pi[2] * n[1] + Pi[3] * n[2] - vn;
-  const double unf = Pf[1] * n[0] + Pf[2] * n[1] + Pf[3] * n[2] - vn;
-  if (unf <= -cf) return Cons<T>{Uinf[0], Uinf[1], Uinf[2], Uinf[3], Uinf[4]};  // supersonic inflow
+  const G unf = Pf[1] * n[0] + Pf[2] * n[1] + Pf[3] * n[2] - vn;
+  if (value_of(unf) <= -cf) return Cons<T>{Uinf[0], Uinf[1], Uinf[2], Uinf[3], Uinf[4]};  // supersonic inflow
   if (value_of(uni) >= value_of(ci)) return U;                                  // supersonic outflow
   const T rplus = uni + 2.0 * ci / (kGamma - 1.0);
-  const double rminus = unf - 2.0 * cf / (kGamma - 1.0);
+  const G rminus = unf - 2.0 * cf / (kGamma - 1.0);
   const T unb = 0.5 * (rplus + rminus);
   const T cb = 0.25 * (kGamma - 1.0) * (rplus - rminus);
   // Entropy and tangential velocity come from the upwind side. A hard switch on the sign of

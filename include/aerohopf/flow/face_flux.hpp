@@ -20,10 +20,10 @@ enum class FaceKind : std::uint8_t { Riemann = 0, WallRight = 1, WallLeft = 2 };
 /// pressure of the linearised Riemann problem against it, p* = p + rho c (u.n - v_n) with n
 /// out of the flow: F = (0, p* S, p* q). It is smooth in Ui, unlike a Riemann solver fed a
 /// mirror state, whose contact speed sits exactly on Osher's and Roe's |u_n| kink at a wall.
-template <class T>
-Cons<T> wall_flux(const Cons<T>& Ui, const FaceGeom& f, bool interior_left) {
+template <class T, class G>
+Cons<T> wall_flux(const Cons<T>& Ui, const FaceGeomT<G>& f, bool interior_left) {
   using std::sqrt;
-  const double area = std::sqrt(f.S[0] * f.S[0] + f.S[1] * f.S[1] + f.S[2] * f.S[2]);
+  const G area = sqrt(f.S[0] * f.S[0] + f.S[1] * f.S[1] + f.S[2] * f.S[2]);
   const double s = interior_left ? 1.0 : -1.0;  // S points out of the flow iff interior is left
   const T p = pressure(Ui);
   const T c = sqrt(kGamma * p / Ui[0]);
@@ -33,9 +33,9 @@ Cons<T> wall_flux(const Cons<T>& Ui, const FaceGeom& f, bool interior_left) {
 }
 
 /// Numerical flux from primitive stencil states (order 2) through face f.
-template <class T>
+template <class T, class G>
 Cons<T> face_flux_prim(const Cons<T>& PL2, const Cons<T>& PL1, const Cons<T>& PR1, const Cons<T>& PR2,
-                       const FaceGeom& f, const FlowOptions& o, FaceKind kind = FaceKind::Riemann) {
+                       const FaceGeomT<G>& f, const FlowOptions& o, FaceKind kind = FaceKind::Riemann) {
   const MusclParams m{o.kappa, o.limiter_eps};
   if (kind == FaceKind::WallRight) return wall_flux(to_conserved(muscl_face(PL2, PL1, PR1, m)), f, true);
   if (kind == FaceKind::WallLeft) return wall_flux(to_conserved(muscl_face(PR2, PR1, PL1, m)), f, false);
@@ -45,9 +45,9 @@ Cons<T> face_flux_prim(const Cons<T>& PL2, const Cons<T>& PL1, const Cons<T>& PR
 }
 
 /// Numerical flux from conserved stencil states, either order.
-template <class T>
+template <class T, class G>
 Cons<T> face_flux(const Cons<T>& UL2, const Cons<T>& UL1, const Cons<T>& UR1, const Cons<T>& UR2,
-                  const FaceGeom& f, const FlowOptions& o, FaceKind kind = FaceKind::Riemann) {
+                  const FaceGeomT<G>& f, const FlowOptions& o, FaceKind kind = FaceKind::Riemann) {
   if (o.order == 1) {
     if (kind == FaceKind::WallRight) return wall_flux(UL1, f, true);
     if (kind == FaceKind::WallLeft) return wall_flux(UR1, f, false);

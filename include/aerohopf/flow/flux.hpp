@@ -19,8 +19,8 @@ FluxType parse_flux(const std::string& name);
 const char* flux_name(FluxType t);
 
 /// F(UL, UR; S, q) of the chosen type; F(U, U) = physical_flux(U, f) for every type.
-template <class T>
-Cons<T> numerical_flux(FluxType type, const Cons<T>& UL, const Cons<T>& UR, const FaceGeom& f) {
+template <class T, class G>
+Cons<T> numerical_flux(FluxType type, const Cons<T>& UL, const Cons<T>& UR, const FaceGeomT<G>& f) {
   switch (type) {
     case FluxType::Roe:
       return roe_flux(UL, UR, f);

@@ -18,11 +18,14 @@ using Cons = std::array<T, kNumVars>;
 
 /// A face as the flux sees it: area vector S (|S| = area, pointing from the left state to the
 /// right state) and q = the rate at which the moving face sweeps volume, int xdot . dS (0 on a
-/// fixed grid). The face's normal speed is q / |S|.
-struct FaceGeom {
-  double S[3] = {0.0, 0.0, 0.0};
-  double q = 0.0;
+/// fixed grid). The face's normal speed is q / |S|. G is double, or Dual<N> where the grid itself
+/// is differentiated (flow/grid_derivative.hpp; the state is then Dual<N> too).
+template <class G>
+struct FaceGeomT {
+  G S[3] = {G(0.0), G(0.0), G(0.0)};
+  G q = G(0.0);
 };
+using FaceGeom = FaceGeomT<double>;
 
 template <class T>
 T pressure(const Cons<T>& U) {
@@ -33,8 +36,8 @@ T pressure(const Cons<T>& U) {
 /// ALE flux of the Euler equations through face f: F(U) . S - U q, i.e. with the velocity
 /// relative to the face (METHOD.md Eq. 1-6). Every numerical flux must reduce to this when
 /// U_L = U_R.
-template <class T>
-Cons<T> physical_flux(const Cons<T>& U, const FaceGeom& f) {
+template <class T, class G>
+Cons<T> physical_flux(const Cons<T>& U, const FaceGeomT<G>& f) {
   const T p = pressure(U);
   const T un = (U[1] * f.S[0] + U[2] * f.S[1] + U[3] * f.S[2]) / U[0];  // u . S
   const T rel = un - f.q;                                                // (u - xdot) . S

@@ -22,8 +22,8 @@ struct OsherState {
 };
 
 /// ALE flux per unit area of a face-frame state: rho w, rho u w + p n, rho E w + p (w + vf).
-template <class T>
-Cons<T> osher_state_flux(const OsherState<T>& s, const double n[3], double vf) {
+template <class T, class G>
+Cons<T> osher_state_flux(const OsherState<T>& s, const G* n, const G& vf) {
   const T un = s.w + vf;  // absolute normal velocity: the pressure work uses it
   const std::array<T, 3> u = {s.ut[0] + un * n[0], s.ut[1] + un * n[1], s.ut[2] + un * n[2]};
   const T mass = s.rho * s.w;
@@ -33,8 +33,8 @@ Cons<T> osher_state_flux(const OsherState<T>& s, const double n[3], double vf) {
 }
 
 /// acc += sign * F(s), per unit area.
-template <class T>
-void osher_add(Cons<T>& acc, double sign, const OsherState<T>& s, const double n[3], double vf) {
+template <class T, class G>
+void osher_add(Cons<T>& acc, double sign, const OsherState<T>& s, const G* n, const G& vf) {
   const Cons<T> g = osher_state_flux(s, n, vf);
   for (int k = 0; k < kNumVars; ++k) acc[k] += sign * g[k];
 }
@@ -42,9 +42,9 @@ void osher_add(Cons<T>& acc, double sign, const OsherState<T>& s, const double n
 /// The part of the integral of A^- along one genuinely nonlinear subpath a -> b on which the
 /// eigenvalue lam is negative. lam is monotone along the subpath, so it changes sign at most
 /// once, at the sonic state `sonic` (only evaluated when it does).
-template <class T, class Sonic>
+template <class T, class G, class Sonic>
 void osher_subpath(Cons<T>& acc, const OsherState<T>& a, const T& lam_a, const OsherState<T>& b,
-                   const T& lam_b, const Sonic& sonic, const double n[3], double vf) {
+                   const T& lam_b, const Sonic& sonic, const G* n, const G& vf) {
   const bool neg_a = lam_a < 0.0;
   const bool neg_b = lam_b < 0.0;
   if (neg_a && neg_b) {
@@ -60,8 +60,8 @@ void osher_subpath(Cons<T>& acc, const OsherState<T>& a, const T& lam_a, const O
 }
 
 /// Face-frame primitive state of a conserved state: n unit normal, vf face normal speed.
-template <class T>
-OsherState<T> osher_face_state(const Cons<T>& U, const double n[3], double vf) {
+template <class T, class G>
+OsherState<T> osher_face_state(const Cons<T>& U, const G* n, const G& vf) {
   const T inv_rho = 1.0 / U[0];
   const std::array<T, 3> u = {U[1] * inv_rho, U[2] * inv_rho, U[3] * inv_rho};
   const T un = u[0] * n[0] + u[1] * n[1] + u[2] * n[2];
@@ -100,15 +100,15 @@ void osher_intermediate(const OsherState<T>& L, const T& cL, const OsherState<T>
 /// Osher-Chakravarthy flux through the moving face f (area vector S from UL to UR, swept-volume
 /// rate q): F = F_ALE(UL) + |S| int_{UL}^{UR} A^-(U) dU along the u-c, u, u+c subpaths, with
 /// A the flux Jacobian in the face frame (normal velocity u.n - q/|S|). F(U, U) = F(U).S - U q.
-template <class T>
-Cons<T> osher_flux(const Cons<T>& UL, const Cons<T>& UR, const FaceGeom& f) {
+template <class T, class G>
+Cons<T> osher_flux(const Cons<T>& UL, const Cons<T>& UR, const FaceGeomT<G>& f) {
   using std::pow;
   using std::sqrt;
   using OS = detail::OsherState<T>;
   constexpr double gm1 = kGamma - 1.0;
-  const double area = std::sqrt(f.S[0] * f.S[0] + f.S[1] * f.S[1] + f.S[2] * f.S[2]);
-  const double n[3] = {f.S[0] / area, f.S[1] / area, f.S[2] / area};
-  const double vf = f.q / area;
+  const G area = sqrt(f.S[0] * f.S[0] + f.S[1] * f.S[1] + f.S[2] * f.S[2]);
+  const G n[3] = {f.S[0] / area, f.S[1] / area, f.S[2] / area};
+  const G vf = f.q / area;
 
   const OS L = detail::osher_face_state(UL, n, vf);
   const OS R = detail::osher_face_state(UR, n, vf);

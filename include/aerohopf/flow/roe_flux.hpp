@@ -13,14 +13,14 @@ namespace aerohopf::flow {
 /// Roe flux through the moving face f: F = (F_ALE(UL) + F_ALE(UR))/2 - |S|/2 sum_k |lam_k|
 /// alpha_k r_k, lam = (w - c, w, w, w, w + c) with w = u.n - q/|S| at the Roe average; on the
 /// acoustic waves |lam| -> (lam^2 + d^2)/(2d) for |lam| < d = entropy_fix (|w| + c).
-template <class T>
-Cons<T> roe_flux(const Cons<T>& UL, const Cons<T>& UR, const FaceGeom& f, double entropy_fix = 0.1) {
+template <class T, class G>
+Cons<T> roe_flux(const Cons<T>& UL, const Cons<T>& UR, const FaceGeomT<G>& f, double entropy_fix = 0.1) {
   using std::abs;
   using std::sqrt;
   constexpr double gm1 = kGamma - 1.0;
-  const double area = std::sqrt(f.S[0] * f.S[0] + f.S[1] * f.S[1] + f.S[2] * f.S[2]);
-  const double n[3] = {f.S[0] / area, f.S[1] / area, f.S[2] / area};
-  const double vf = f.q / area;
+  const G area = sqrt(f.S[0] * f.S[0] + f.S[1] * f.S[1] + f.S[2] * f.S[2]);
+  const G n[3] = {f.S[0] / area, f.S[1] / area, f.S[2] / area};
+  const G vf = f.q / area;
 
   const T pL = pressure(UL);
   const T pR = pressure(UR);
