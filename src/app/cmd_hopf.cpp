@@ -4,6 +4,7 @@
 // the critical eigenvalue started from the structural frequencies; then KINSOL converges the
 // reduced Hopf system. Writes hopf.json, sweep.csv, history.csv, mode.csv and the flutter mode
 // for ParaView (mode.vtm, and one period of the motion in mode_anim.pvd).
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -78,6 +79,10 @@ HopfCase read_hopf_case(const CaseFile& cf) {
   h.eig.krylov_dim = hs.get_int("eigen_krylov_dim", 30, 4, 500);
   h.eig.n_wanted = hs.get_int("eigen_wanted", 4, 1, 50);
   h.tol = hs.get_double("tolerance", 1e-10, 1e-14, 1e-2);
+  const std::string form = hs.get_choice("form", "auto", {"auto", "reduced", "full"});
+  // At incidence the wing carries lift, so the rigid steady flow is no equilibrium of the coupled
+  // system: the structure deflects by an amount that grows with mu.
+  h.full_form = form == "full" || (form == "auto" && cf.section("flow").get_double("alpha_deg", 0.0) != 0.0);
   hs.finish();
   return h;
 }
@@ -311,6 +316,7 @@ stability::HopfOptions hopf_options(const HopfCase& hc, const coupling::Aeroelas
          dyn.size(), hc.dynamics.direct_limit);
   ho.preconditioner_level = exact ? stability::JacobianLevel::Exact : stability::JacobianLevel::Approximate;
   ho.retry_level = direct ? stability::JacobianLevel::Exact : stability::JacobianLevel::Approximate;
+  if (hc.full_form) ho.form = stability::HopfForm::Full;
   return ho;
 }
 
@@ -345,9 +351,84 @@ nlohmann::json flutter_quantities(const HopfModel& m, double mach, double mu, do
   return j;
 }
 
+std::vector<double> static_equilibrium(const coupling::AeroelasticDynamics& dyn, std::vector<double> w,
+                                       const std::vector<double>& p, std::size_t k,
+                                       const flow::SteadyOptions& sopts) {
+  const char* name = k == 1 ? "U/U_ref" : "mu";
+  // Block Gauss-Seidel: the flow's own steady solver on the grid at q, then q from the structural
+  // rows at that flow by Newton (their Jacobian in q by central differences: 2n right-hand
+  // sides), until q settles. The structure's rows are nearly linear in q and the coupling is
+  // weak away from divergence, so a few sweeps do.
+  const coupling::AeroelasticSystem& sys = dyn.system();
+  const std::size_t nf = sys.n_flow();
+  const int n = sys.n_modes();
+  Stopwatch clock;
+  std::vector<double> f(w.size()), fp(w.size()), fm(w.size());
+  flow::SteadyOptions warm = sopts;
+  warm.cfl_start = std::max(sopts.cfl_start, 1000.0);
+  warm.drop_orders = std::min(sopts.drop_orders, 6.0);
+  double change = 0.0;
+  for (int sweep = 1; sweep <= 30; ++sweep) {
+    const std::vector<double> q0(w.begin() + static_cast<std::ptrdiff_t>(nf), w.end());
+    for (int it = 0; it < 3; ++it) {
+      dyn.rhs(w.data(), p, f.data());
+      Eigen::MatrixXd J(n, n);
+      for (int c = 0; c < n; ++c) {
+        const double h = 1e-6 * std::max(1.0, std::abs(w[nf + c]));
+        std::vector<double> wp = w, wm = w;
+        wp[nf + c] += h;
+        wm[nf + c] -= h;
+        dyn.rhs(wp.data(), p, fp.data());
+        dyn.rhs(wm.data(), p, fm.data());
+        for (int r = 0; r < n; ++r) J(r, c) = (fp[nf + n + r] - fm[nf + n + r]) / (2.0 * h);
+      }
+      const Eigen::VectorXd dq = J.partialPivLu().solve(-Eigen::Map<const Eigen::VectorXd>(f.data() + nf + n, n));
+      for (int c = 0; c < n; ++c) w[nf + c] += dq[c];
+      if (dq.lpNorm<Eigen::Infinity>() <= 1e-12 * (1.0 + Eigen::Map<const Eigen::VectorXd>(w.data() + nf, n).lpNorm<Eigen::Infinity>()))
+        break;
+    }
+    change = 0.0;
+    double size = 0.0;
+    for (int c = 0; c < n; ++c) {
+      change = std::max(change, std::abs(w[nf + c] - q0[c]));
+      size = std::max(size, std::abs(w[nf + c]));
+    }
+    sys.set_structure_state(w.data() + nf);
+    flow::EulerSystem flow = sys.flow();  // the grid at q
+    std::vector<double> wf(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(nf));
+    const flow::SteadyResult st = flow::solve_steady(flow, wf, warm, {});
+    if (!st.converged)
+      fail("the static aeroelastic equilibrium at {} = {:.8g}: the flow on the deflected wing (sweep {}) did not converge: {}",
+           name, p[k], sweep, st.message);
+    std::copy(wf.begin(), wf.end(), w.begin());
+    spdlog::debug("static equilibrium sweep {}: max |dq| {:.2e} of max |q| {:.2e}", sweep, change, size);
+    if (change <= 1e-6 * size + 1e-12) {  // the full Hopf Newton refines it
+      spdlog::info("static aeroelastic equilibrium at {} = {:.8g}: q = ({:.6g}) in {} sweeps ({:.1f} s)", name, p[k],
+                   fmt::join(w.begin() + static_cast<std::ptrdiff_t>(nf), w.begin() + static_cast<std::ptrdiff_t>(nf) + n, ", "),
+                   sweep, clock.seconds());
+      return w;
+    }
+  }
+  fail("the static aeroelastic equilibrium at {} = {:.8g} did not settle in 30 sweeps (last change of q {:.2e}): the "
+       "coupling may be near static divergence",
+       name, p[k], change);
+}
+
 stability::HopfResult solve_flutter_point(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,
                                           const std::vector<double>& p, const stability::HopfGuess& guess,
-                                          const stability::HopfOptions& ho, nlohmann::json& first_order) {
+                                          const stability::HopfOptions& ho, const flow::SteadyOptions& sopts,
+                                          nlohmann::json& first_order) {
+  if (ho.form == stability::HopfForm::Full) {
+    // The eigen start is linearised about the rigid flow; the full solve starts from the static
+    // aeroelastic equilibrium at the start's parameter, so that its first residual is the
+    // eigenvector's mismatch only. (AGARD tiny at 1 deg from the rigid flow: 14 Newton steps, the
+    // first Krylov solve failing, through residuals up to 3.)
+    std::vector<double> ps = p;
+    ps[ho.k_mu] = guess.mu;
+    stability::HopfGuess g = guess;
+    g.w = static_equilibrium(dyn, guess.w, ps, ho.k_mu, sopts);
+    return stability::solve_hopf(dyn, p, g, ho);
+  }
   if (!hc.first_order_start) return stability::solve_hopf(dyn, p, guess, ho);
   coupling::ShiftedSolveOptions fo = hc.dynamics;
   fo.product = coupling::CoupledProduct::FirstOrder;
@@ -410,7 +491,7 @@ void run_hopf(const CaseArgs& a) {
   const stability::HopfOptions ho = hopf_options(hc, dyn, w0, p, k);
   Stopwatch hopf_clock;
   nlohmann::json first_order;
-  const stability::HopfResult h = solve_flutter_point(hc, dyn, p, guess, ho, first_order);
+  const stability::HopfResult h = solve_flutter_point(hc, dyn, p, guess, ho, sopts, first_order);
   const double hopf_s = hopf_clock.seconds();
   const double hopf_peak = phase_peak_rss_mb();
   std::ostringstream hist;
@@ -436,6 +517,22 @@ void run_hopf(const CaseArgs& a) {
 
   const double mu = hc.sweep_speed ? mu_fixed : h.mu, r = hc.sweep_speed ? h.mu : 1.0;
   nlohmann::json j = flutter_quantities(model, fopts.mach, mu, r, h.omega);
+  j["form"] = hc.full_form ? "full" : "reduced";
+  if (hc.full_form) {  // the static aeroelastic equilibrium the flutter mode oscillates about
+    std::vector<double> q(h.w.begin() + static_cast<std::ptrdiff_t>(sys->n_flow()),
+                          h.w.begin() + static_cast<std::ptrdiff_t>(sys->n_flow() + sys->n_modes()));
+    j["static_q"] = q;
+    double largest = 0.0;  // the largest displacement of the deflected grid, root chords
+    const auto& mo = sys->motion();
+    for (std::size_t b = 0; b < mo.reference().blocks.size(); ++b)
+      for (std::size_t pt = 0; pt < mo.mode_field(0)[b].size(); ++pt) {
+        coupling::Vec3 d = coupling::Vec3::Zero();
+        for (int m = 0; m < sys->n_modes(); ++m) d += q[static_cast<std::size_t>(m)] * mo.mode_field(m)[b][pt];
+        largest = std::max(largest, d.norm());
+      }
+    j["static_max_displacement"] = largest;
+    spdlog::info("static deflection at the Hopf point: largest displacement {:.4g} root chords", largest);
+  }
   j["converged"] = h.converged;
   j["newton_steps"] = h.newton_steps;
   j["linear_iterations"] = h.linear_iterations;

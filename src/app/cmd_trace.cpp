@@ -249,7 +249,7 @@ TraceState first_point(const HopfModel& model, const TraceCase& t, const flow::S
   nlohmann::json info;
   const stability::HopfGuess g = bracket(hc, dyn, w0, p, k, values, out, info);
   nlohmann::json first_order;
-  h = solve_flutter_point(hc, dyn, p, g, hopf_options(hc, dyn, w0, p, k), first_order);
+  h = solve_flutter_point(hc, dyn, p, g, hopf_options(hc, dyn, w0, p, k), sopts, first_order);
   if (!h.converged) fail("the first point of the trace (M = {}) did not converge: {}", t.mach_start, h.message);
   s.q = g.q;
   return s;
@@ -436,7 +436,7 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
   } else {
     std::vector<double> p2;
     TraceState s = first_point(model, t, sopts, out, start, p2);
-    start.w = model.system(t.mach_start)->rest_state(&s.wf);
+    if (!hc.full_form) start.w = model.system(t.mach_start)->rest_state(&s.wf);  // the full form has its own
     p[0] = p2[0];
     p[1] = p2[1];
     o.scale[0] = t.mach_start;
@@ -510,6 +510,11 @@ void run_trace(const TraceArgs& a) {
   const std::string out = output_dir(a.c);
   make_directories(out);
   const HopfModel model = load_hopf_model(cf, gopts, fopts, hc);
+  if (hc.full_form && !t.arclength)
+    fail("{}: trace.method = \"natural\" re-solves the rigid steady flow at each Mach number, which is not the "
+         "equilibrium of this case (hopf.form = full: the wing at incidence deflects under its lift); use "
+         "trace.method = \"arclength\"",
+         cf.section("trace").where("method"));
 
   nlohmann::json rows = nlohmann::json::array();
   const std::string stop = t.arclength ? trace_arclength(model, t, sopts, out, a.resume, rows)

@@ -40,6 +40,10 @@ struct HopfCase {
   bool float_basis = true;                // its Krylov basis in single precision (hopf.krylov_basis)
   bool first_order_start = false;  // also implied by transfer.order = 1 (hopf.transfer_order)
   double tol = 1e-10;
+  /// The full Hopf form [w, P1, P2, mu, omega] (hopf.form = "full", or "auto" at non-zero
+  /// incidence, where the static aeroelastic equilibrium depends on mu) instead of the reduced
+  /// form on the rigid steady flow.
+  bool full_form = false;
 };
 
 HopfCase read_hopf_case(const CaseFile& cf);
@@ -74,12 +78,20 @@ stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDyna
 /// preconditioner level.
 stability::HopfOptions hopf_options(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,
                                     const std::vector<double>& w0, const std::vector<double>& p, std::size_t k);
+/// The static aeroelastic equilibrium R(w, p) = 0 from w (the rigid flow): block Gauss-Seidel
+/// between the flow's steady solver on the deflected grid and the structure's rows; fails if it
+/// does not settle. k: the Hopf parameter's index in p (for the messages).
+std::vector<double> static_equilibrium(const coupling::AeroelasticDynamics& dyn, std::vector<double> w,
+                                       const std::vector<double>& p, std::size_t k,
+                                       const flow::SteadyOptions& sopts);
 /// The Hopf solve from the eigen start's guess: when hc.first_order_start, the first-order
-/// system's Hopf point first (the paper's switching), then the second-order one from it. Fails
-/// with the reason if a solve does not converge; `first_order` gets that stage's numbers.
+/// system's Hopf point first (the paper's switching), then the second-order one from it; with
+/// the full form, from the static aeroelastic equilibrium at the guess's parameter. Fails with
+/// the reason if a solve does not converge; `first_order` gets that stage's numbers.
 stability::HopfResult solve_flutter_point(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,
                                           const std::vector<double>& p, const stability::HopfGuess& guess,
-                                          const stability::HopfOptions& ho, nlohmann::json& first_order);
+                                          const stability::HopfOptions& ho, const flow::SteadyOptions& sopts,
+                                          nlohmann::json& first_order);
 /// mach, mu, speed_ratio, omega, fsi, freq_ratio, k, mass_ratio and (wings) U_inf, rho_inf,
 /// omega_rad_s, freq_hz (pitch-plunge: u_star).
 nlohmann::json flutter_quantities(const HopfModel& m, double mach, double mu, double r, double omega);

@@ -109,4 +109,8 @@ TEST(CliTrace, BadTraceTableIsAOneLineError) {
   EXPECT_NE(out.find("speed_of_sound_m_s"), std::string::npos) << out;
   EXPECT_EQ(run_cli(c + " --set trace.mach_end=0.9", &out), 2);
   EXPECT_NE(out.find("mach_end"), std::string::npos) << out;
+  // At incidence the natural steps' rigid flow is no equilibrium: the arclength method is needed.
+  EXPECT_EQ(run_cli(c + " --set flow.alpha_deg=1.0", &out), 2);
+  EXPECT_NE(out.find("trace.method = \"arclength\""), std::string::npos) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
 }

@@ -75,11 +75,11 @@ const IsogaiHopf& isogai() {
 }  // namespace
 
 // The full-form Newton-matrix product R_A'(u) v against central differences of R_A, for v in the
-// flow unknowns and v in the four structural ones (q, qdot). The reference steps are the
-// largest at which the differences are still converged, the A_fs round-off above being ~2e-7 /
-// (2 t |v|). Before HopfOperator::d_ap_dw scaled its step by max |dw| (it used rms dw), a dw on
-// the structural unknowns alone moved them by 5e-4 and (A P)_w dw was 0.3% off (measured 3.0e-3
-// of 1.01); now 8e-5 of 1.01, the reference's own error.
+// flow unknowns and v in the four structural ones (q, qdot). Before HopfOperator::d_ap_dw scaled
+// its step by max |dw| (it used rms dw), a dw on the structural unknowns alone moved them by 5e-4
+// and (A P)_w dw was 0.3% off (3.0e-3 of 1.01). With A_fs a central difference the reference
+// itself erred by 8e-5 of 1.01 (A_fs round-off ~2e-7 / (2 t |v|)); with the exact A_fs
+// (flow::grid_derivative) 1.7e-6.
 TEST(FullHopfCfd, NewtonProductMatchesResidualDifferences) {
   const IsogaiHopf& s = isogai();
   const std::size_t n = s.sys.size(), nf = s.sys.n_flow();
@@ -111,6 +111,6 @@ TEST(FullHopfCfd, NewtonProductMatchesResidualDifferences) {
     std::printf("[ product ] v in the %s unknowns: R(w) rows %.2e of %.2e, eigenvector rows %.2e of %.2e\n",
                 structural ? "structural" : "flow", err[0], size[0], err[1], size[1]);
     EXPECT_LT(err[0], 1e-5 * size[0]);
-    EXPECT_LT(err[1], 5e-4 * size[1]);
+    EXPECT_LT(err[1], (structural ? 2e-5 : 5e-4) * size[1]);
   }
 }
