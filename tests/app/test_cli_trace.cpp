@@ -114,3 +114,39 @@ TEST(CliTrace, BadTraceTableIsAOneLineError) {
   EXPECT_NE(out.find("trace.method = \"arclength\""), std::string::npos) << out;
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
 }
+
+TEST(CliTrace, IsogaiArclengthPointsAreHopfPointsOfTheReducedForm) {
+  // The pseudo-arclength trace (the full Hopf system with the equilibrium solved with it) on the
+  // Isogai 33 x 17 slab from M 0.6, against `hopf` (the reduced form on a freshly solved steady
+  // flow, from its own p-k start) at the Mach number of the trace's last point: two routes to one
+  // point. With a finite-difference A_fs the arclength correctors could not reach 1e-10.
+  const std::string isogai = source_path("examples/isogai/isogai.toml") +
+                             " --set grid.n_around=33 --set grid.n_normal=17";
+  const std::string dir = scratch_dir("cli_trace_isogai_arclength");
+  std::string out;
+  ASSERT_EQ(run_cli("trace " + isogai + " --out " + dir +
+                        " --set trace.method=arclength --set trace.max_points=4 --set trace.mach_end=0.9",
+                    &out),
+            0)  // stopping at max_points before mach_end is not an error
+      << out;
+  const auto rows = csv(dir + "/boundary.csv");
+  ASSERT_EQ(rows.size(), 5u) << out;  // header and 4 points
+  const auto col = [&](const std::string& name) {
+    const auto it = std::find(rows[0].begin(), rows[0].end(), name);
+    EXPECT_NE(it, rows[0].end()) << name;
+    return static_cast<std::size_t>(it - rows[0].begin());
+  };
+  const std::vector<std::string>& last = rows.back();
+  const double mach = std::stod(last[col("mach")]), r = std::stod(last[col("speed_ratio")]),
+               omega = std::stod(last[col("omega")]);
+  EXPECT_GT(mach, 0.61);
+  const std::string hdir = scratch_dir("cli_trace_isogai_arclength_hopf");
+  ASSERT_EQ(run_cli("hopf " + isogai + " --out " + hdir + " --set flow.mach=" + last[col("mach")], &out), 0) << out;
+  std::ifstream in(hdir + "/hopf.json");
+  const nlohmann::json h = nlohmann::json::parse(in);
+  std::printf("[ arclength ] M %.10g: trace U/U_ref %.10g omega %.10g; hopf %.10g %.10g\n", mach, r, omega,
+              h["speed_ratio"].get<double>(), h["omega"].get<double>());
+  // boundary.csv carries 10 digits; the points agree to the solves' 1e-10.
+  EXPECT_NEAR(h["speed_ratio"].get<double>(), r, 1e-8 * r);
+  EXPECT_NEAR(h["omega"].get<double>(), omega, 1e-8 * omega);
+}
