@@ -97,17 +97,19 @@ std::vector<double> read_verify_factors(const CaseFile& cf) {
 }
 
 /// The case's model at its Mach number, the steady equilibrium (rigid flow, structure at rest)
-/// and the system the integrators see.
+/// and the system the integrators see. With hopf.form = full (a wing at incidence) each run
+/// starts from the static aeroelastic equilibrium at its own parameter instead (run_transient).
 struct Equilibrium {
   HopfModel model;
   std::unique_ptr<coupling::AeroelasticSystem> sys;
   std::vector<double> w0;
   std::unique_ptr<coupling::AeroelasticDynamics> dyn;
+  flow::SteadyOptions sopts;
 };
 
 Equilibrium equilibrium(const CaseFile& cf, const grid::GridOptions& gopts, const flow::FlowOptions& fopts,
                         const flow::SteadyOptions& sopts, const HopfCase& hc, const TransientCase& tc) {
-  Equilibrium e{load_hopf_model(cf, gopts, fopts, hc), nullptr, {}, nullptr};
+  Equilibrium e{load_hopf_model(cf, gopts, fopts, hc), nullptr, {}, nullptr, sopts};
   e.sys = e.model.system(fopts.mach);
   const int n = e.sys->n_modes();
   if (tc.perturb_mode > n)
@@ -148,7 +150,8 @@ class Recorder {
     }
   }
 
-  std::vector<double> times, values;  ///< the analysed coordinate q_{response} against time
+  std::vector<double> times, values;  ///< the analysed coordinate q_{response} against time, minus `offset`
+  double offset = 0.0;                ///< its static value (non-zero about a deflected equilibrium)
   std::string stop_reason;            ///< why this observer stopped the run ("" if it did not)
   bool diverged = false;
   int response() const { return response_; }
@@ -184,13 +187,13 @@ bool Recorder::record(double tt, const std::vector<double>& w, const timedomain:
   csv_ << "\n" << std::flush;
   if (!csv_) fail("cannot write {}/history.csv", out_);
   times.push_back(tt);
-  values.push_back(s[response_]);
+  values.push_back(s[response_] - offset);
   sys_.flow().check_physical(w.data());
   double surface = 0.0;  // largest surface displacement bound, grid units
   for (int m = 0; m < n; ++m) surface += std::abs(s[m]) * sys_.motion().max_surface_displacement(m);
   const bool report = tt >= next_report_;
   if (report || surface > 0.01) sys_.motion().check_deflection(s);  // folding needs visible motion
-  const double a = std::abs(s[response_]);
+  const double a = std::abs(s[response_] - offset);
   amp_period_ = std::max(amp_period_, a);
   if (tt <= t0_ + period_)
     amp_first_ = std::max(amp_first_, a);
@@ -321,7 +324,10 @@ TransientRun run_transient(const TransientCase& tc, const Equilibrium& eq, const
   to.krylov_dim = tc.krylov_dim;
   to.preconditioner_level =
       tc.exact_preconditioner ? stability::JacobianLevel::Exact : stability::JacobianLevel::Approximate;
-  std::vector<double> w = eq.w0;
+  std::vector<double> w = eq.model.hc.full_form
+                              ? static_equilibrium(*eq.dyn, eq.w0, p, eq.model.hc.sweep_speed ? 1 : 0, eq.sopts)
+                              : eq.w0;
+  const std::vector<double> static_state = w;
   const std::size_t m = static_cast<std::size_t>(tc.perturb_mode - 1);
   w[nf + m] += tc.perturb_displacement;
   w[nf + n + m] += tc.perturb_velocity;
@@ -333,6 +339,7 @@ TransientRun run_transient(const TransientCase& tc, const Equilibrium& eq, const
       tc.perturb_displacement, m + 1, tc.perturb_velocity);
 
   Recorder rec(sys, tc, period, out);
+  rec.offset = static_state[nf + static_cast<std::size_t>(rec.response())];
   const timedomain::TransientObserver obs = [&rec](double t, const std::vector<double>& ww,
                                                    const timedomain::TransientStats& st) { return rec(t, ww, st); };
   const timedomain::TransientResult res =

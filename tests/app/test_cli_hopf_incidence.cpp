@@ -67,3 +67,29 @@ TEST(CliHopfIncidence, FullFormMatchesReducedAtZeroAndMirrorsAtPlusMinusOneDegre
   EXPECT_GT(up["static_max_displacement"].get<double>(), 0.01);
   EXPECT_GT(rel(up, red, "mu"), 1e-3);
 }
+
+TEST(CliHopfIncidence, TransientsFromTheStaticEquilibriumConfirmTheHopfPointAtOneDegree) {
+  // `aerohopf verify` at 1 deg: CVODE transients of the whole coupled system, each from the
+  // static aeroelastic equilibrium at its own density (0.98 and 1.02 times the Hopf mu, kicked in
+  // the first mode), against the full-form Hopf point. Measured: the neutral density -0.13 % and
+  // the frequency -0.11 % from the Hopf point, growth rates -3.7e-3 and +4.2e-3; the Hopf point
+  // itself is 2.7 % above the symmetric case's, so the transients see the incidence's effect.
+  const std::string dir = scratch_dir("cli_verify_incidence");
+  std::string out;
+  ASSERT_EQ(run_cli("verify " + source_path("examples/agard445_incidence/agard445_incidence.toml") + " --out " + dir +
+                        " --set grid.preset=tiny --set 'verify.factors=[0.98,1.02]'",
+                    &out),
+            0)
+      << out;
+  std::ifstream in(dir + "/verify.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  std::printf("[ incidence ] verify: mu_tm %.8g vs Hopf %.8g (%+.3f %%), omega %+.3f %%, growth %.3e %.3e\n",
+              j["mu_tm"].get<double>(), j["mu_hopf"].get<double>(), 100.0 * j["rel_diff_mu"].get<double>(),
+              100.0 * j["rel_diff_omega"].get<double>(), j["growth_rates"][0].get<double>(),
+              j["growth_rates"][1].get<double>());
+  EXPECT_TRUE(j["damping_sign_change"].get<bool>());
+  EXPECT_LT(j["growth_rates"][0].get<double>(), 0.0);
+  EXPECT_GT(j["growth_rates"][1].get<double>(), 0.0);
+  EXPECT_LT(std::abs(j["rel_diff_mu"].get<double>()), 5e-3);
+  EXPECT_LT(std::abs(j["rel_diff_omega"].get<double>()), 5e-3);
+}
