@@ -368,11 +368,16 @@ std::vector<double> static_equilibrium(const coupling::AeroelasticDynamics& dyn,
   warm.cfl_start = std::max(sopts.cfl_start, 1000.0);
   warm.drop_orders = std::min(sopts.drop_orders, 6.0);
   double change = 0.0;
+  // The structural rows' Jacobian in q at fixed flow, by central differences once (the chord
+  // method: the rows are nearly linear in q), and Aitken's relaxation of the sweeps (Irons-Tuck,
+  // as in partitioned FSI): plain sweeps contract by only ~0.5 each on AGARD at flutter density.
+  Eigen::PartialPivLU<Eigen::MatrixXd> J;
+  Eigen::VectorXd r_prev;
+  double omega_relax = 1.0;
   for (int sweep = 1; sweep <= 30; ++sweep) {
-    const std::vector<double> q0(w.begin() + static_cast<std::ptrdiff_t>(nf), w.end());
-    for (int it = 0; it < 3; ++it) {
-      dyn.rhs(w.data(), p, f.data());
-      Eigen::MatrixXd J(n, n);
+    const Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(w.data() + nf, n);
+    if (sweep == 1) {
+      Eigen::MatrixXd Jq(n, n);
       for (int c = 0; c < n; ++c) {
         const double h = 1e-6 * std::max(1.0, std::abs(w[nf + c]));
         std::vector<double> wp = w, wm = w;
@@ -380,19 +385,27 @@ std::vector<double> static_equilibrium(const coupling::AeroelasticDynamics& dyn,
         wm[nf + c] -= h;
         dyn.rhs(wp.data(), p, fp.data());
         dyn.rhs(wm.data(), p, fm.data());
-        for (int r = 0; r < n; ++r) J(r, c) = (fp[nf + n + r] - fm[nf + n + r]) / (2.0 * h);
+        for (int r = 0; r < n; ++r) Jq(r, c) = (fp[nf + n + r] - fm[nf + n + r]) / (2.0 * h);
       }
-      const Eigen::VectorXd dq = J.partialPivLu().solve(-Eigen::Map<const Eigen::VectorXd>(f.data() + nf + n, n));
+      J.compute(Jq);
+    }
+    for (int it = 0; it < 5; ++it) {  // the structure's static balance at this flow
+      dyn.rhs(w.data(), p, f.data());
+      const Eigen::VectorXd dq = J.solve(-Eigen::Map<const Eigen::VectorXd>(f.data() + nf + n, n));
       for (int c = 0; c < n; ++c) w[nf + c] += dq[c];
       if (dq.lpNorm<Eigen::Infinity>() <= 1e-12 * (1.0 + Eigen::Map<const Eigen::VectorXd>(w.data() + nf, n).lpNorm<Eigen::Infinity>()))
         break;
     }
-    change = 0.0;
-    double size = 0.0;
-    for (int c = 0; c < n; ++c) {
-      change = std::max(change, std::abs(w[nf + c] - q0[c]));
-      size = std::max(size, std::abs(w[nf + c]));
+    const Eigen::VectorXd r = Eigen::Map<const Eigen::VectorXd>(w.data() + nf, n) - q0;
+    if (sweep > 1) {
+      const Eigen::VectorXd dr = r - r_prev;
+      if (dr.squaredNorm() > 0.0) omega_relax = std::clamp(-omega_relax * r_prev.dot(dr) / dr.squaredNorm(), 0.05, 2.0);
     }
+    r_prev = r;
+    const Eigen::VectorXd q = q0 + omega_relax * r;
+    for (int c = 0; c < n; ++c) w[nf + c] = q[c];
+    change = r.lpNorm<Eigen::Infinity>();
+    const double size = q.lpNorm<Eigen::Infinity>();
     sys.set_structure_state(w.data() + nf);
     flow::EulerSystem flow = sys.flow();  // the grid at q
     std::vector<double> wf(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(nf));
@@ -401,7 +414,8 @@ std::vector<double> static_equilibrium(const coupling::AeroelasticDynamics& dyn,
       fail("the static aeroelastic equilibrium at {} = {:.8g}: the flow on the deflected wing (sweep {}) did not converge: {}",
            name, p[k], sweep, st.message);
     std::copy(wf.begin(), wf.end(), w.begin());
-    spdlog::debug("static equilibrium sweep {}: max |dq| {:.2e} of max |q| {:.2e}", sweep, change, size);
+    spdlog::debug("static equilibrium sweep {}: max |dq| {:.2e} of max |q| {:.2e}, relaxation {:.3f}", sweep, change,
+                  size, omega_relax);
     if (change <= 1e-6 * size + 1e-12) {  // the full Hopf Newton refines it
       spdlog::info("static aeroelastic equilibrium at {} = {:.8g}: q = ({:.6g}) in {} sweeps ({:.1f} s)", name, p[k],
                    fmt::join(w.begin() + static_cast<std::ptrdiff_t>(nf), w.begin() + static_cast<std::ptrdiff_t>(nf) + n, ", "),

@@ -186,13 +186,18 @@ void AeroelasticDynamics::rhs(const double* w, const std::vector<double>& p, dou
       (structure_state_jacobian(r) - sys_.model().state_jacobian()) * s;
 }
 
+const AeroelasticDynamics::Blocks* AeroelasticDynamics::cached_blocks(const double* w) const {
+  for (int k = 0; k < 2; ++k)
+    if (cache_[k] && std::equal(w, w + sys_.size(), cache_[k]->w.begin())) return cache_[k].get();
+  return nullptr;
+}
+
 const AeroelasticDynamics::Blocks& AeroelasticDynamics::blocks(const double* w) const {
   const std::size_t n = sys_.size();
-  for (int k = 0; k < 2; ++k)
-    if (cache_[k] && std::equal(w, w + n, cache_[k]->w.begin())) {
-      last_ = k;
-      return *cache_[k];
-    }
+  if (const Blocks* c = cached_blocks(w)) {
+    last_ = c == cache_[0].get() ? 0 : 1;
+    return *c;
+  }
   // The victim: an empty slot, else the one without a float Jacobian, else the older one.
   int v = 1 - last_;
   if (!cache_[0] || !cache_[1])
@@ -231,7 +236,14 @@ void AeroelasticDynamics::couple(const Blocks& b, const std::vector<double>& p, 
   // y_f += A_fs x_s;  y_s = dR_s/ds x_s + dR_s/dQ (dQ/dw_f x_f + dQ/ds x_s)
   const Eigen::Map<const Eigen::VectorXd> xf(x, nf), xs(x + nf, ns);
   Eigen::Map<Eigen::VectorXd>(y, nf) += b.Afs * xs;
-  const Eigen::VectorXd dQ = b.dQdw * xf + b.dQds * xs;
+  structure_rows(p, x, b.dQdw * xf + b.dQds * xs, y);
+}
+
+void AeroelasticDynamics::structure_rows(const std::vector<double>& p, const double* x, const Eigen::VectorXd& dQ,
+                                         double* y) const {
+  const auto nf = static_cast<Eigen::Index>(sys_.n_flow());
+  const auto ns = static_cast<Eigen::Index>(2 * sys_.n_modes());
+  const Eigen::Map<const Eigen::VectorXd> xs(x + nf, ns);
   Eigen::Map<Eigen::VectorXd>(y + nf, ns) =
       structure_state_jacobian(speed_ratio(p)) * xs + sys_.model().force_jacobian(p[0]) * dQ;
 }
@@ -263,10 +275,21 @@ void AeroelasticDynamics::jacobian_times2(const double* w, const std::vector<dou
     DynamicalSystem::jacobian_times2(w, p, x1, x2, y1, y2);
     return;
   }
-  const Blocks& b = blocks(w);
+  const Blocks* b = cached_blocks(w);
   sys_.flow_jacobian_product(w, flow_order(), x1, x2, y1, y2);
-  couple(b, p, x1, y1);
-  couple(b, p, x2, y2);
+  if (b != nullptr) {
+    couple(*b, p, x1, y1);
+    couple(*b, p, x2, y2);
+    return;
+  }
+  // A state seen once (the full Hopf form's products at w +- h dw): A_fs x_s and dQ/ds x_s from
+  // one grid-derivative pass instead of the 2n columns of A_fs and dQ/ds.
+  const auto nf = static_cast<Eigen::Index>(sys_.n_flow());
+  Eigen::VectorXd dq1, dq2;
+  sys_.add_structure_product(w, x1 + nf, x2 + nf, y1, y2, dq1, dq2);
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> dQdw = sys_.force_flow_jacobian(w);
+  structure_rows(p, x1, dQdw * Eigen::Map<const Eigen::VectorXd>(x1, nf) + dq1, y1);
+  structure_rows(p, x2, dQdw * Eigen::Map<const Eigen::VectorXd>(x2, nf) + dq2, y2);
 }
 
 void AeroelasticDynamics::newton_jacobian_times2(const double* w, const std::vector<double>& p, const double* x1,

@@ -163,6 +163,29 @@ void AeroelasticSystem::structure_derivatives(const double* w, Eigen::MatrixXd* 
   }
 }
 
+void AeroelasticSystem::add_structure_product(const double* w, const double* x1, const double* x2, double* y1,
+                                              double* y2, Eigen::VectorXd& dQ1, Eigen::VectorXd& dQ2) const {
+  const int n = n_modes();
+  const std::size_t nf = n_flow();
+  set_structure_state(w + nf);
+  // sum_m x_m G_m as a displacement (q part) and as a velocity (qdot part), per direction.
+  BlockPoints dx1, dv1, dx2, dv2;
+  motion_.velocities(x1, dx1);
+  motion_.velocities(x1 + n, dv1);
+  motion_.velocities(x2, dx2);
+  motion_.velocities(x2 + n, dv2);
+  std::vector<double> r1(nf), r2(nf);
+  std::vector<Vec3> f1, f2;
+  flow::grid_derivative<2>(flow_, w, v_, {flow::GridDirection{&dx1, &dv1}, flow::GridDirection{&dx2, &dv2}},
+                           {r1.data(), r2.data()}, {&f1, &f2});
+  for (std::size_t i = 0; i < nf; ++i) {
+    y1[i] += r1[i];
+    y2[i] += r2[i];
+  }
+  dQ1 = forces_.evaluate(f1);
+  dQ2 = forces_.evaluate(f2);
+}
+
 Eigen::SparseMatrix<double, Eigen::RowMajor> AeroelasticSystem::force_flow_jacobian(const double* w) const {
   set_structure_state(w + n_flow());
   return forces_.flow_jacobian(flow_, w);

@@ -246,6 +246,12 @@ TEST(AeroelasticSystem, ProductModesOfTheDynamicsAgree) {
   exact.jacobian_times2(f.w.data(), p, x1.data(), x2.data(), e1.data(), e2.data());
   exact.jacobian_times(f.w.data(), p, x1.data(), s1.data());
   exact.newton_jacobian_times2(f.w.data(), p, x1.data(), x2.data(), n1.data(), n2.data());
+  // The first pair above met an empty cache (A_fs x_s by one grid-derivative pass); now the
+  // blocks at w exist (A_fs and dQ/ds as matrices): two routes to one product.
+  Eigen::VectorXd c1(N), c2(N);
+  exact.jacobian_times2(f.w.data(), p, x1.data(), x2.data(), c1.data(), c2.data());
+  EXPECT_LT(rel_diff(c1, e1), 1e-12);
+  EXPECT_LT(rel_diff(c2, e2), 1e-12);
   EXPECT_LT(rel_diff(e1, a1), 1e-12);
   EXPECT_LT(rel_diff(e2, a2), 1e-12);
   EXPECT_LT(rel_diff(s1, a1), 1e-12);

@@ -86,10 +86,14 @@ class AeroelasticDynamics : public stability::DynamicalSystem {
     std::unique_ptr<flow::FloatBlockMatrix> Jf;   ///< the float Newton matrix
   };
   const Blocks& blocks(const double* w) const;
+  /// The cached blocks at w, or null (nothing is built).
+  const Blocks* cached_blocks(const double* w) const;
   const flow::FloatBlockMatrix& float_flow_jacobian(const double* w) const;
   int flow_order() const { return opts_.product == CoupledProduct::FirstOrder ? 1 : 2; }
   /// Completes y = A x from y_f = A_ff x_f: adds A_fs x_s to the flow rows, fills the structural ones.
   void couple(const Blocks& b, const std::vector<double>& p, const double* x, double* y) const;
+  /// The structural rows from dQ = dQ/dw_f x_f + dQ/ds x_s: y_s = J_s(r) x_s + dR_s/dQ dQ.
+  void structure_rows(const std::vector<double>& p, const double* x, const Eigen::VectorXd& dQ, double* y) const;
 
   const AeroelasticSystem& sys_;
   ShiftedSolveOptions opts_;

@@ -67,6 +67,11 @@ class AeroelasticSystem {
   /// A_fs and dQ/d(q, qdot) (either may be null) from the same passes: about 2.5 residual
   /// evaluations per pair of columns.
   void structure_derivatives(const double* w, Eigen::MatrixXd* Afs, Eigen::MatrixXd* dQds) const;
+  /// A_fs x_k added to y_k (flow rows) and dQ_k = dQ/d(q, qdot) x_k, for two structural
+  /// directions x_1, x_2 (2n values each), without forming A_fs: one grid-derivative pass along
+  /// the combined mode fields (what a product at a state seen once needs).
+  void add_structure_product(const double* w, const double* x1, const double* x2, double* y1, double* y2,
+                             Eigen::VectorXd& dQ1, Eigen::VectorXd& dQ2) const;
   /// A_sf = dR_s/dw_f, 2n x n_flow: rows n..2n are mu M^{-1} dQ/dw_f (analytic wall-pressure
   /// gradients through the virtual-work weights); rows 0..n are zero.
   Eigen::SparseMatrix<double, Eigen::RowMajor> structure_flow_block(const double* w, double mu) const;
