@@ -278,7 +278,7 @@ std::unique_ptr<coupling::AeroelasticSystem> HopfModel::system(double mach) cons
 }
 
 std::vector<double> steady_equilibrium(const coupling::AeroelasticSystem& sys, std::vector<double>& wf,
-                                       const flow::SteadyOptions& sopts) {
+                                       const flow::SteadyOptions& sopts, flow::SteadyResult* result) {
   flow::EulerSystem flow = sys.flow();
   if (wf.size() != flow.size()) {
     wf.assign(flow.size(), 0.0);
@@ -289,6 +289,7 @@ std::vector<double> steady_equilibrium(const coupling::AeroelasticSystem& sys, s
   if (!st.converged) fail("the steady flow at M = {} did not converge: {}", flow.options().mach, st.message);
   spdlog::info("steady flow at M = {}: {:.1f} orders in {} steps ({:.1f} s)", flow.options().mach, st.drop_orders, st.steps,
                clock.seconds());
+  if (result) *result = st;
   return sys.rest_state(&wf);
 }
 

@@ -37,6 +37,9 @@ struct TraceCase {
   double max_change = 0.1;  ///< relative change of the Hopf parameter or frequency per step above which a point is a jump
   bool arclength = false;   ///< pseudo-arclength on the full Hopf system in (M, mu); else natural steps in M
   double warm_cfl = 1000.0;  ///< steady.cfl_start for a steady flow started from the previous point's
+  /// The later points' Hopf Newton: linear solves to this constant relative tolerance (0:
+  /// Eisenstat-Walker, whose first tolerance of 0.5 wastes a step on the predictor's O(0.1) residual).
+  double newton_forcing = 1e-2;
   std::vector<double> sos_mach, sos_m_s;  ///< speed of sound against Mach (wings); empty: constant speed
   std::vector<double> exp_mach, exp_fsi, exp_freq;
 };
@@ -60,6 +63,7 @@ TraceCase read_trace_case(const CaseFile& cf) {
   t.max_change = s.get_double("max_change", t.max_change, 1e-6, 10.0);
   t.arclength = s.get_choice("method", "natural", {"natural", "arclength"}) == "arclength";
   t.warm_cfl = s.get_double("warm_cfl_start", t.warm_cfl, 1e-3, 1e12);
+  t.newton_forcing = s.get_double("newton_forcing", t.newton_forcing, 0.0, 0.5);
   t.sos_mach = s.get_doubles("speed_of_sound_mach", {});
   t.sos_m_s = same_length(s, "speed_of_sound_m_s", t.sos_mach.size());
   for (std::size_t i = 1; i < t.sos_mach.size(); ++i)
@@ -89,6 +93,7 @@ double speed_ratio_at(const TraceCase& t, const HopfCase& hc, double mach) {
 /// What a point hands to the next: its flow, mode and parameters, and the step to try next.
 struct TraceState {
   double mach = 0.0, value = 0.0, omega = 0.0, step = 0.0;
+  double steady_target = 0.0;  ///< the first point's final steady residual: the warm solves' target
   std::vector<double> wf, P1, P2, q;
   // The point before (for the secant predictor; prev_mach = 0 before the second point).
   double prev_mach = 0.0, prev_value = 0.0, prev_omega = 0.0;
@@ -187,6 +192,7 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
     std::vector<double> wf = s.wf;
     flow::SteadyOptions warm = sopts;  // from the previous point's flow: start at a large CFL
     warm.cfl_start = std::max(sopts.cfl_start, t.warm_cfl);
+    warm.target_residual = s.steady_target;  // as accurate as the first point's, not 10 orders below its start
     std::vector<double> w0;
     try {
       w0 = steady_equilibrium(*sys, wf, warm);
@@ -216,7 +222,12 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
     g.mu = s.value + a * (s.value - s.prev_value);
     g.omega = s.omega + a * (s.omega - s.prev_omega);
     Stopwatch hopf_clock;
-    h = stability::solve_hopf(dyn, p, g, hopf_options(model.hc, dyn, w0, p, k));
+    stability::HopfOptions ho = hopf_options(model.hc, dyn, w0, p, k);
+    if (t.newton_forcing > 0.0) {
+      ho.newton.forcing = stability::NewtonOptions::Forcing::Constant;
+      ho.newton.eta = t.newton_forcing;
+    }
+    h = stability::solve_hopf(dyn, p, g, ho);
     if (spdlog::should_log(spdlog::level::debug)) {
       std::string hist;
       for (double r : h.residual_history) hist += fmt::format(" {:.1e}", r);
@@ -241,7 +252,9 @@ TraceState first_point(const HopfModel& model, const TraceCase& t, const flow::S
   const HopfCase& hc = model.hc;
   const auto sys = model.system(t.mach_start);
   TraceState s;
-  const std::vector<double> w0 = steady_equilibrium(*sys, s.wf, sopts);
+  flow::SteadyResult st;
+  const std::vector<double> w0 = steady_equilibrium(*sys, s.wf, sopts, &st);
+  s.steady_target = st.residual;
   const coupling::AeroelasticDynamics dyn(*sys, hc.dynamics);
   const std::size_t k = hc.sweep_speed ? 1 : 0;
   p = {model.mu_fixed, speed_ratio_at(t, hc, t.mach_start)};
@@ -300,7 +313,8 @@ void checkpoint(const std::string& out, const nlohmann::json& rows, nlohmann::js
 
 /// The natural trace's checkpoint: the point's state (flow, mode, the point before).
 void checkpoint(const std::string& out, const TraceState& s, const nlohmann::json& rows) {
-  checkpoint(out, rows, {{"mach", s.mach}}, [&](std::ostream& o) { write_state(o, s); });
+  checkpoint(out, rows, {{"mach", s.mach}, {"steady_target", s.steady_target}},
+             [&](std::ostream& o) { write_state(o, s); });
 }
 
 /// Natural-parameter steps in Mach (the paper's method); returns why the trace stopped.
@@ -315,6 +329,7 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
     const nlohmann::json j = nlohmann::json::parse(std::ifstream(ck));
     rows = j.at("rows");
     s = read_state(out + "/checkpoint/" + j.at("state").get<std::string>(), sys->n_flow(), sys->size());
+    s.steady_target = j.value("steady_target", 0.0);
     spdlog::info("trace: resuming after {} points (M = {:.4f}) from {}", rows.size(), s.mach, ck);
   } else {
     stability::HopfResult h;

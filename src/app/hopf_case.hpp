@@ -68,7 +68,7 @@ std::vector<double> sweep_parameter_values(const HopfModel& m);
 /// The rigid steady flow of `sys`, from wf (the free stream if wf is empty; solved in place); the
 /// coupled rest state on it.
 std::vector<double> steady_equilibrium(const coupling::AeroelasticSystem& sys, std::vector<double>& wf,
-                                       const flow::SteadyOptions& sopts);
+                                       const flow::SteadyOptions& sopts, flow::SteadyResult* result = nullptr);
 /// The eigen start (p-k or Arnoldi) over `values` of p[k]; writes sweep.csv and sweep.png; fills
 /// `info` with the start's crossing.
 stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,

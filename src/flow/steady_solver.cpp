@@ -165,7 +165,8 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
   for (int step = 1; step <= opts.max_steps; ++step) {
     res.residual = rn.l2;
     res.drop_orders = std::log10(res.residual0 / std::max(rn.l2, 1e-300));
-    if (order == final_order && res.drop_orders >= opts.drop_orders) {
+    if (order == final_order &&
+        (res.drop_orders >= opts.drop_orders || (opts.target_residual > 0.0 && rn.l2 <= opts.target_residual))) {
       res.converged = true;
       break;
     }

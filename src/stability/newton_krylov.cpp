@@ -235,11 +235,13 @@ void summarise(Session& s, const std::vector<double>& u, const NewtonOptions& o,
       r.last_step = std::max(r.last_step, d);
     }
   }
-  // A Krylov solve that fails from a point already 100 times below ftol has met the round-off
-  // floor of the products (no step can be found because none is needed): the point stands. The
-  // Hopf solve meets this when its start is within round-off of the point (Isogai slab, exact
-  // A_fs: the p-k start's one step lands at 6e-13 with ftol 1e-10).
-  const bool at_floor = r.flag == KIN_LINSOLV_NO_RECOVERY && r.final_residual <= 1e-2 * o.ftol;
+  // A Newton step that cannot be found (the Krylov solve fails, or the line search finds no
+  // better point) from a point already 10 times below ftol has met the round-off floor of the
+  // residual and its products: the point stands. The Hopf solve meets this when its start is
+  // within round-off of the point (Isogai slab, exact A_fs: p-k starts at 9e-12 and 6e-13 with
+  // ftol 1e-10).
+  const bool at_floor = (r.flag == KIN_LINSOLV_NO_RECOVERY || r.flag == KIN_LINESEARCH_NONCONV) &&
+                        r.final_residual <= 0.1 * o.ftol;
   r.converged = (r.flag >= 0 && r.final_residual <= o.ftol &&
                  (r.last_step <= o.step_tol || r.final_residual <= 1e-3 * o.ftol)) ||
                 at_floor;

@@ -21,6 +21,9 @@ struct SteadyOptions {
   double cfl_exponent = 1.0;     ///< CFL *= clamp(1.5 (r_old / r_new)^exponent, 0.5, 10)
   int max_steps = 200;
   double drop_orders = 10.0;     ///< converged when rms(R) falls by this many orders
+  /// ... or to this absolute level (0: off). A warm start from a nearby solution begins orders
+  /// below a cold one; given the cold solve's final residual, it stops at the same accuracy.
+  double target_residual = 0.0;
   int startup_order = 1;         ///< order of the residual during start-up (1 or 2)
   double startup_drop = 1.0;     ///< orders of drop before switching to the full order
   NewtonOperator op = NewtonOperator::MatrixFree;
