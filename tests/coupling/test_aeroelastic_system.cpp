@@ -309,7 +309,9 @@ TEST(AeroelasticSystem, ExactStructureDerivativesAreTheLimitOfCentralDifferences
   for (int part = 0; part < 2; ++part) {
     // Measured: A_fs(q) 2.0e-5, 1.9e-7, 1.9e-9; A_fs(qdot) 1.3e-6, 1.3e-8, 5.5e-10 (round-off).
     EXPECT_NEAR(std::log10(e4[part] / e5[part]), 2.0, 0.1) << (part ? "qdot" : "q");
-    if (part == 0) EXPECT_NEAR(std::log10(e5[part] / e6[part]), 2.0, 0.1);
+    if (part == 0) {
+      EXPECT_NEAR(std::log10(e5[part] / e6[part]), 2.0, 0.1);
+    }
     EXPECT_LT(e6[part], 5e-9);
   }
   // The forces' dependence on the grid is nearly polynomial: every step agrees to round-off.
