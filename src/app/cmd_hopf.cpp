@@ -356,10 +356,8 @@ std::vector<double> static_equilibrium(const coupling::AeroelasticDynamics& dyn,
                                        const std::vector<double>& p, std::size_t k,
                                        const flow::SteadyOptions& sopts) {
   const char* name = k == 1 ? "U/U_ref" : "mu";
-  // Block Gauss-Seidel: the flow's own steady solver on the grid at q, then q from the structural
-  // rows at that flow by Newton (their Jacobian in q by central differences: 2n right-hand
-  // sides), until q settles. The structure's rows are nearly linear in q and the coupling is
-  // weak away from divergence, so a few sweeps do.
+  // Block Gauss-Seidel: q from the structural rows at the current flow (chord Newton, below),
+  // then the flow's own steady solver on the grid at q, until q settles.
   const coupling::AeroelasticSystem& sys = dyn.system();
   const std::size_t nf = sys.n_flow();
   const int n = sys.n_modes();

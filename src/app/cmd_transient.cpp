@@ -327,7 +327,8 @@ TransientRun run_transient(const TransientCase& tc, const Equilibrium& eq, const
   std::vector<double> w = eq.model.hc.full_form
                               ? static_equilibrium(*eq.dyn, eq.w0, p, eq.model.hc.sweep_speed ? 1 : 0, eq.sopts)
                               : eq.w0;
-  const std::vector<double> static_state = w;
+  const std::vector<double> q_static(w.begin() + static_cast<std::ptrdiff_t>(nf),
+                                     w.begin() + static_cast<std::ptrdiff_t>(nf + n));  // before the kick
   const std::size_t m = static_cast<std::size_t>(tc.perturb_mode - 1);
   w[nf + m] += tc.perturb_displacement;
   w[nf + n + m] += tc.perturb_velocity;
@@ -339,7 +340,7 @@ TransientRun run_transient(const TransientCase& tc, const Equilibrium& eq, const
       tc.perturb_displacement, m + 1, tc.perturb_velocity);
 
   Recorder rec(sys, tc, period, out);
-  rec.offset = static_state[nf + static_cast<std::size_t>(rec.response())];
+  rec.offset = q_static[static_cast<std::size_t>(rec.response())];
   const timedomain::TransientObserver obs = [&rec](double t, const std::vector<double>& ww,
                                                    const timedomain::TransientStats& st) { return rec(t, ww, st); };
   const timedomain::TransientResult res =

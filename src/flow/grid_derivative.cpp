@@ -156,12 +156,7 @@ void grid_derivative(const EulerSystem& sys, const double* w, const BlockVectors
       const D area = sqrt(dot(S, S));
       const D n[3] = {r.face_sign * S[0] / area, r.face_sign * S[1] / area, r.face_sign * S[2] / area};
       const D vn = r.face_sign * g.q[r.face_dir][r.face] / area;
-      switch (r.kind) {
-        case GhostKind::Wall: cells[r.dst] = wall_ghost(src, n, vn); break;
-        case GhostKind::Symmetry: cells[r.dst] = wall_ghost(src, n, D(0.0)); break;
-        case GhostKind::FarField: cells[r.dst] = farfield_ghost(src, sys.free_stream(), n, vn); break;
-        case GhostKind::Copy: cells[r.dst] = src; break;
-      }
+      cells[r.dst] = ghost_state(r.kind, src, sys.free_stream(), n, vn);
     }
 
     // Wall forces (p - p_inf) A_out, A_out out of the flow, in wall_faces order.

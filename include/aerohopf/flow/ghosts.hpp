@@ -49,6 +49,10 @@ void update_ghost_geometry(std::vector<std::vector<GhostRule>>& rules, const std
 /// The ghost state of one rule from its source state.
 template <class T>
 Cons<T> ghost_state(const GhostRule& r, const Cons<T>& src, const Cons<double>& free_stream);
+/// The same for a rule's kind with the boundary normal n and speed vn given (G = double, or
+/// Dual<N> where the grid is differentiated: flow/grid_derivative.hpp).
+template <class T, class G>
+Cons<T> ghost_state(GhostKind kind, const Cons<T>& src, const Cons<double>& free_stream, const G* n, const G& vn);
 
 }  // namespace aerohopf::flow
 
@@ -56,15 +60,20 @@ Cons<T> ghost_state(const GhostRule& r, const Cons<T>& src, const Cons<double>& 
 
 namespace aerohopf::flow {
 
-template <class T>
-Cons<T> ghost_state(const GhostRule& r, const Cons<T>& src, const Cons<double>& free_stream) {
-  switch (r.kind) {
+template <class T, class G>
+Cons<T> ghost_state(GhostKind kind, const Cons<T>& src, const Cons<double>& free_stream, const G* n, const G& vn) {
+  switch (kind) {
     case GhostKind::Copy: return src;
-    case GhostKind::Wall: return wall_ghost(src, r.n, r.vn);
-    case GhostKind::Symmetry: return wall_ghost(src, r.n, 0.0);
-    case GhostKind::FarField: return farfield_ghost(src, free_stream, r.n, r.vn);
+    case GhostKind::Wall: return wall_ghost(src, n, vn);
+    case GhostKind::Symmetry: return wall_ghost(src, n, G(0.0));
+    case GhostKind::FarField: return farfield_ghost(src, free_stream, n, vn);
   }
   return src;
+}
+
+template <class T>
+Cons<T> ghost_state(const GhostRule& r, const Cons<T>& src, const Cons<double>& free_stream) {
+  return ghost_state(r.kind, src, free_stream, r.n, r.vn);
 }
 
 }  // namespace aerohopf::flow
