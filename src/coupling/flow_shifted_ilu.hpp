@@ -1,7 +1,8 @@
 #pragma once
 // Internal to the coupling module: the float block ILU(0) of the shifted first-order flow
-// Jacobian A_ff - sigma I: real, or complex (complex<float> 5 x 5 blocks: half the memory and
-// traffic of the real 10 x 10 form).
+// Jacobian A_ff - sigma I: real, or for complex sigma the block D-ILU (linalg::ShiftedBlockDilu:
+// A's real off-diagonal blocks in float and complex<float> pivots, 800 bytes per cell against
+// 1400 for complex ILU(0) factors; the same preconditioner on the face-neighbour stencil).
 #include <algorithm>
 #include <complex>
 #include <vector>
@@ -24,8 +25,7 @@ class FlowShiftedIlu {
       real_.factor_shifted(A, static_cast<float>(sigma.real()));
       return;
     }
-    complex_ilu_.factor_shifted(A, std::complex<float>(sigma));
-    work_.resize(static_cast<std::size_t>(A.rows()));
+    complex_ilu_.factor(A, sigma);
   }
 
   void solve(const double* r_re, const double* r_im, double* z_re, double* z_im) const {
@@ -38,21 +38,14 @@ class FlowShiftedIlu {
       else std::fill(z_im, z_im + n, 0.0);
       return;
     }
-    const std::size_t n = work_.size();
-    for (std::size_t i = 0; i < n; ++i) work_[i] = Complex(r_re[i], r_im ? r_im[i] : 0.0);
-    complex_ilu_.solve(work_.data(), work_.data());
-    for (std::size_t i = 0; i < n; ++i) {
-      z_re[i] = work_[i].real();
-      z_im[i] = work_[i].imag();
-    }
+    complex_ilu_.solve(r_re, r_im, z_re, z_im);
   }
 
  private:
   std::size_t n_real() const { return static_cast<std::size_t>(kNv) * static_cast<std::size_t>(real_.block_rows()); }
   bool complex_;
   linalg::BlockIlu0<kNv, float> real_;
-  linalg::BlockIlu0<kNv, std::complex<float>> complex_ilu_;
-  mutable std::vector<Complex> work_;
+  linalg::ShiftedBlockDilu<kNv> complex_ilu_;
 };
 
 }  // namespace aerohopf::coupling::detail

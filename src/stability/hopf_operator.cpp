@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "aerohopf/core/error.hpp"
 #include "aerohopf/core/resources.hpp"
@@ -22,6 +23,18 @@ double dot(const std::vector<double>& a, const double* b) {
   return s;
 }
 
+/// FNV-1a over the 64-bit words of v: tells whether linearise() saw this u before, without
+/// keeping a copy of it.
+std::uint64_t fingerprint(const double* v, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t b;
+    std::memcpy(&b, v + i, sizeof b);
+    h = (h ^ b) * 1099511628211ULL;
+  }
+  return h;
+}
+
 double rms(const double* v, std::size_t n) {
   double s = 0.0;
   for (std::size_t i = 0; i < n; ++i) s += v[i] * v[i];
@@ -34,10 +47,9 @@ HopfOperator::HopfOperator(const DynamicalSystem& sys, std::vector<double> p, co
                            JacobianLevel level)
     : sys_(sys), p_(std::move(p)), q_(g.q), w0_(g.w), k_(o.k_mu), n_(sys.size()),
       off_p1_(o.form == HopfForm::Full ? sys.size() : 0), full_(o.form == HopfForm::Full), level_(level) {
-  for (auto* v : {&ap1_mu_, &ap2_mu_, &t1_, &t2_, &re_, &im_, &zr_, &zi_}) v->assign(n_, 0.0);
+  for (auto* v : {&ap1_mu_, &ap2_mu_, &zr_, &zi_, &z_mu_re_, &z_mu_im_, &z_om_re_, &z_om_im_}) v->assign(n_, 0.0);
   if (full_)
-    for (auto* v : {&r_mu_, &dw_mu_}) v->assign(n_, 0.0);
-  for (auto* v : {&z_mu_, &z_om_, &b_, &z0_}) v->assign(n_, Complex(0.0, 0.0));
+    for (auto* v : {&r_mu_, &dw_mu_, &t1_, &t2_, &re_, &im_}) v->assign(n_, 0.0);
 }
 
 std::vector<double> HopfOperator::pack(const HopfGuess& g) const {
@@ -88,20 +100,21 @@ void HopfOperator::residual(const double* u, double* f) {
 }
 
 void HopfOperator::linearise(const double* u) {
-  if (lin_valid_ && std::equal(u, u + size(), lin_u_.begin())) return;
+  const std::uint64_t hash = fingerprint(u, size());
+  if (lin_valid_ && hash == lin_hash_) return;
   const State s = state(u);
   const double h = fd_step * (1.0 + std::abs(s.mu));
   std::vector<double> pp = p_;
   pp[k_] = s.mu + h;
   sys_.jacobian_times2(s.w, pp, s.p1, s.p2, ap1_mu_.data(), ap2_mu_.data());
   pp[k_] = s.mu - h;
-  sys_.jacobian_times2(s.w, pp, s.p1, s.p2, t1_.data(), t2_.data());
+  sys_.jacobian_times2(s.w, pp, s.p1, s.p2, zr_.data(), zi_.data());  // zr_, zi_: scratch here
   for (std::size_t i = 0; i < n_; ++i) {
-    ap1_mu_[i] = (ap1_mu_[i] - t1_[i]) / (2.0 * h);
-    ap2_mu_[i] = (ap2_mu_[i] - t2_[i]) / (2.0 * h);
+    ap1_mu_[i] = (ap1_mu_[i] - zr_[i]) / (2.0 * h);
+    ap2_mu_[i] = (ap2_mu_[i] - zi_[i]) / (2.0 * h);
   }
   if (full_) sys_.param_derivative(s.w, p_, k_, r_mu_.data());
-  lin_u_.assign(u, u + size());
+  lin_hash_ = hash;
   lin_valid_ = true;
 }
 
@@ -155,15 +168,6 @@ void HopfOperator::jacobian_times(const double* u, const double* v, double* jv) 
   jv[off_p1_ + 2 * n_ + 1] = dot(q_, vy);
 }
 
-void HopfOperator::complex_solve(ShiftedSolver& m, const std::vector<Complex>& b, std::vector<Complex>& z) {
-  for (std::size_t i = 0; i < n_; ++i) {
-    re_[i] = b[i].real();
-    im_[i] = b[i].imag();
-  }
-  m.solve(re_.data(), im_.data(), zr_.data(), zi_.data());
-  for (std::size_t i = 0; i < n_; ++i) z[i] = Complex(zr_[i], zi_[i]);
-}
-
 void HopfOperator::setup(const double* u) {
   linearise(u);
   const State s = state(u);
@@ -186,22 +190,26 @@ void HopfOperator::setup(const double* u) {
   // Bordering columns: M z_mu = (AP1)_mu + i (AP2)_mu, M z_om = P2 - i P1, M = A - i omega I.
   // Full form: mu also moves w, by dw_mu = A^{-1} R_mu, so the mu column becomes the total
   // derivative (AP)_mu - (AP)_w dw_mu (exact block elimination of the equilibrium rows).
-  for (std::size_t i = 0; i < n_; ++i) b_[i] = Complex(ap1_mu_[i], ap2_mu_[i]);
   if (full_) {
     std::fill(im_.begin(), im_.end(), 0.0);
     a0_->solve(r_mu_.data(), im_.data(), dw_mu_.data(), zi_.data());
     d_ap_dw(s, dw_mu_.data(), t1_.data(), t2_.data());
-    for (std::size_t i = 0; i < n_; ++i) b_[i] -= Complex(t1_[i], t2_[i]);
+    for (std::size_t i = 0; i < n_; ++i) {
+      re_[i] = ap1_mu_[i] - t1_[i];
+      im_[i] = ap2_mu_[i] - t2_[i];
+    }
+    m_->solve(re_.data(), im_.data(), z_mu_re_.data(), z_mu_im_.data());
+  } else {
+    m_->solve(ap1_mu_.data(), ap2_mu_.data(), z_mu_re_.data(), z_mu_im_.data());
   }
-  complex_solve(*m_, b_, z_mu_);
-  for (std::size_t i = 0; i < n_; ++i) b_[i] = Complex(s.p2[i], -s.p1[i]);
-  complex_solve(*m_, b_, z_om_);
+  for (std::size_t i = 0; i < n_; ++i) zr_[i] = -s.p1[i];  // b_om = P2 - i P1
+  m_->solve(s.p2, zr_.data(), z_om_re_.data(), z_om_im_.data());
   double sm[2][2] = {{0, 0}, {0, 0}};
   for (std::size_t i = 0; i < n_; ++i) {
-    sm[0][0] += q_[i] * z_mu_[i].real();
-    sm[0][1] += q_[i] * z_om_[i].real();
-    sm[1][0] += q_[i] * z_mu_[i].imag();
-    sm[1][1] += q_[i] * z_om_[i].imag();
+    sm[0][0] += q_[i] * z_mu_re_[i];
+    sm[0][1] += q_[i] * z_om_re_[i];
+    sm[1][0] += q_[i] * z_mu_im_[i];
+    sm[1][1] += q_[i] * z_om_im_[i];
   }
   const double det = sm[0][0] * sm[1][1] - sm[0][1] * sm[1][0];
   const double scale = std::max({std::abs(sm[0][0]), std::abs(sm[0][1]), std::abs(sm[1][0]), std::abs(sm[1][1])});
@@ -221,29 +229,32 @@ void HopfOperator::precondition(const double* r, double* z) {
   AEROHOPF_CHECK(m_ != nullptr, "Hopf preconditioner used before setup");
   const double* r1 = r + off_p1_;
   const double* r2 = r1 + n_;
-  for (std::size_t i = 0; i < n_; ++i) b_[i] = Complex(r1[i], r2[i]);
   if (full_) {  // dw0 = A^{-1} r_w, then remove the (AP)_w dw0 coupling from the eigenvector rows
     std::fill(im_.begin(), im_.end(), 0.0);
     a0_->solve(r, im_.data(), z, zi_.data());
     std::swap(p_, pre_p_);  // d_ap_dw at the frozen setup point
     d_ap_dw(State{pw_.data(), pp1_.data(), pp2_.data(), pre_mu_, 0.0}, z, t1_.data(), t2_.data());
     std::swap(p_, pre_p_);
-    for (std::size_t i = 0; i < n_; ++i) b_[i] -= Complex(t1_[i], t2_[i]);
+    for (std::size_t i = 0; i < n_; ++i) {
+      re_[i] = r1[i] - t1_[i];
+      im_[i] = r2[i] - t2_[i];
+    }
+    m_->solve(re_.data(), im_.data(), zr_.data(), zi_.data());
+  } else {
+    m_->solve(r1, r2, zr_.data(), zi_.data());
   }
-  complex_solve(*m_, b_, z0_);
   double g3 = -r[off_p1_ + 2 * n_], g4 = -r[off_p1_ + 2 * n_ + 1];
   for (std::size_t i = 0; i < n_; ++i) {
-    g3 += q_[i] * z0_[i].real();
-    g4 += q_[i] * z0_[i].imag();
+    g3 += q_[i] * zr_[i];
+    g4 += q_[i] * zi_[i];
   }
   const double dmu = s_inv_[0][0] * g3 + s_inv_[0][1] * g4;
   const double dom = s_inv_[1][0] * g3 + s_inv_[1][1] * g4;
   double* z1 = z + off_p1_;
   double* z2 = z1 + n_;
   for (std::size_t i = 0; i < n_; ++i) {
-    const Complex zi = z0_[i] - z_mu_[i] * dmu - z_om_[i] * dom;
-    z1[i] = zi.real();
-    z2[i] = zi.imag();
+    z1[i] = zr_[i] - z_mu_re_[i] * dmu - z_om_re_[i] * dom;
+    z2[i] = zi_[i] - z_mu_im_[i] * dmu - z_om_im_[i] * dom;
   }
   if (full_) {
     for (std::size_t i = 0; i < n_; ++i) z[i] -= dw_mu_[i] * dmu;  // dw = dw0 - dw_mu dmu

@@ -3,6 +3,7 @@
 // bordered preconditioner that newton_krylov needs. Unknown layout: [w (full form only), P1, P2,
 // mu, omega]. Not installed: only solve_hopf uses it.
 #include <complex>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -47,20 +48,24 @@ class HopfOperator {
   State state(const double* u);
   void linearise(const double* u);  // (AP1)_mu, (AP2)_mu, R_mu at u, cached
   void d_ap_dw(const State& s, const double* dw, double* d1, double* d2);
-  void complex_solve(ShiftedSolver& m, const std::vector<Complex>& b, std::vector<Complex>& z);
 
   const DynamicalSystem& sys_;
   std::vector<double> p_, q_, w0_;
   std::size_t k_, n_, off_p1_;
   bool full_;
   JacobianLevel level_;
-  std::vector<double> lin_u_, ap1_mu_, ap2_mu_, r_mu_, t1_, t2_;
+  // Memory: the reduced form keeps 10 vectors of n (q, w0, the two (AP)_mu, the two bordering
+  // columns as real and imaginary parts, two scratch), the full form 9 more.
+  std::uint64_t lin_hash_ = 0;  ///< fingerprint of the u linearised at (not a copy of it)
+  std::vector<double> ap1_mu_, ap2_mu_, r_mu_, t1_, t2_;
   bool lin_valid_ = false;
   // preconditioner, frozen at the setup point
   std::unique_ptr<ShiftedSolver> m_, a0_;
-  std::vector<double> dw_mu_, pw_, pp1_, pp2_, pre_p_, re_, im_, zr_, zi_;
+  std::vector<double> dw_mu_, pw_, pp1_, pp2_, pre_p_;
+  std::vector<double> re_, im_;  ///< full form: the right-hand side of the shifted solve
+  std::vector<double> zr_, zi_;  ///< scratch: a shifted solve's result
   double pre_mu_ = 0.0;
-  std::vector<Complex> z_mu_, z_om_, b_, z0_;
+  std::vector<double> z_mu_re_, z_mu_im_, z_om_re_, z_om_im_;  ///< the bordering columns M^{-1} b_mu, M^{-1} b_om
   double s_inv_[2][2] = {{0, 0}, {0, 0}};
 };
 

@@ -1,5 +1,6 @@
 // BlockIlu0: exact on a pattern without fill, a strong GMRES preconditioner on a 2D 5-point block
 // matrix (checked against KLU), and singular / non-finite pivots reported by block row.
+// ShiftedBlockDilu: the exact shifted LU on a chain, complex ILU(0) on a 5-point pattern.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -151,4 +152,83 @@ TEST(BlockIlu0, NonFinitePivotThrows) {
   a.block_at(1)(0, 1) = std::numeric_limits<double>::quiet_NaN();
   const std::string msg = error_text([&] { BlockIlu0<2> ilu(a); });
   EXPECT_NE(msg.find("block row 1 is not finite"), std::string::npos) << msg;
+}
+
+namespace {
+
+/// The complex vector (A - sigma I)^{-1} b by dense LU, the reference for the shifted solves.
+Eigen::VectorXcd shifted_dense_solve(const Eigen::MatrixXd& a, std::complex<double> sigma, const Eigen::VectorXcd& b) {
+  Eigen::MatrixXcd m = a.cast<std::complex<double>>();
+  m.diagonal().array() -= sigma;
+  return m.partialPivLu().solve(b);
+}
+
+}  // namespace
+
+TEST(ShiftedBlockDilu, IsTheExactShiftedLuOnABlockTridiagonalMatrix) {
+  // No triangles in a chain's graph, so D-ILU is the exact LU of A - sigma I, up to its float
+  // storage (off-diagonals and pivots in single precision: ~1e-6 relative).
+  std::mt19937 rng(77);
+  std::vector<std::vector<int>> cols(30);
+  for (int r = 0; r < 30; ++r)
+    for (int c = std::max(0, r - 1); c <= std::min(29, r + 1); ++c) cols[static_cast<std::size_t>(r)].push_back(c);
+  BlockSparseMatrix<5> a(cols);
+  fill_random(a, rng);
+  make_diagonally_dominant(a, 0.3);
+  const std::complex<double> sigma(0.4, 1.3);
+  ShiftedBlockDilu<5> dilu;
+  dilu.factor(a, sigma);
+  const Eigen::VectorXd br = random_vector(a.rows(), rng), bi = random_vector(a.rows(), rng);
+  const Eigen::VectorXcd exact =
+      shifted_dense_solve(to_dense(a), sigma, br.cast<std::complex<double>>() + std::complex<double>(0, 1) * bi);
+  Eigen::VectorXd zr(a.rows()), zi(a.rows());
+  dilu.solve(br.data(), bi.data(), zr.data(), zi.data());
+  const Eigen::VectorXcd z = zr.cast<std::complex<double>>() + std::complex<double>(0, 1) * zi;
+  EXPECT_LT((z - exact).lpNorm<Eigen::Infinity>(), 1e-5 * exact.lpNorm<Eigen::Infinity>());
+  // In place (z = r), and a real right-hand side given as r_im = nullptr.
+  Eigen::VectorXd xr = br, xi = bi;
+  dilu.solve(xr.data(), xi.data(), xr.data(), xi.data());
+  EXPECT_EQ((xr - zr).lpNorm<Eigen::Infinity>(), 0.0);
+  EXPECT_EQ((xi - zi).lpNorm<Eigen::Infinity>(), 0.0);
+  const Eigen::VectorXcd exact_real = shifted_dense_solve(to_dense(a), sigma, br.cast<std::complex<double>>());
+  dilu.solve(br.data(), nullptr, zr.data(), zi.data());
+  const Eigen::VectorXcd zreal = zr.cast<std::complex<double>>() + std::complex<double>(0, 1) * zi;
+  EXPECT_LT((zreal - exact_real).lpNorm<Eigen::Infinity>(), 1e-5 * exact_real.lpNorm<Eigen::Infinity>());
+}
+
+TEST(ShiftedBlockDilu, EqualsComplexIlu0OnAFivePointPattern) {
+  // ILU(0) updates no off-diagonal block of a 5-point pattern, so the two factorisations are the
+  // same preconditioner: their solves agree to single precision, and both are far from exact.
+  std::mt19937 rng(5);
+  BlockSparseMatrix<5> a(five_point_pattern(12, 9));
+  fill_random(a, rng);
+  make_diagonally_dominant(a, 0.2);
+  const std::complex<double> sigma(-0.2, 0.9);
+  ShiftedBlockDilu<5> dilu;
+  dilu.factor(a, sigma);
+  BlockIlu0<5, std::complex<float>> ilu;
+  ilu.factor_shifted(a, std::complex<float>(sigma));
+  const Eigen::VectorXd br = random_vector(a.rows(), rng), bi = random_vector(a.rows(), rng);
+  Eigen::VectorXd zr(a.rows()), zi(a.rows());
+  dilu.solve(br.data(), bi.data(), zr.data(), zi.data());
+  Eigen::VectorXcd zc = br.cast<std::complex<double>>() + std::complex<double>(0, 1) * bi;
+  const Eigen::VectorXcd b = zc;
+  ilu.solve(zc.data(), zc.data());
+  const Eigen::VectorXcd z = zr.cast<std::complex<double>>() + std::complex<double>(0, 1) * zi;
+  EXPECT_LT((z - zc).lpNorm<Eigen::Infinity>(), 1e-5 * zc.lpNorm<Eigen::Infinity>());
+  const Eigen::VectorXcd exact = shifted_dense_solve(to_dense(a), sigma, b);
+  EXPECT_GT((z - exact).lpNorm<Eigen::Infinity>(), 1e-3 * exact.lpNorm<Eigen::Infinity>());
+}
+
+TEST(ShiftedBlockDilu, StructurallyUnsymmetricPatternThrowsNamingTheBlocks) {
+  // Row 1's pivot update needs A_01 for its stored A_10: (1, 0) stored, (0, 1) not.
+  std::mt19937 rng(1);
+  ShiftedBlockDilu<5> dilu;
+  std::vector<std::vector<int>> lower = {{0}, {0, 1}};
+  BlockSparseMatrix<5> b(lower);
+  fill_random(b, rng);
+  make_diagonally_dominant(b, 0.5);
+  const std::string msg = error_text([&] { dilu.factor(b, {0.0, 1.0}); });
+  EXPECT_NE(msg.find("not structurally symmetric"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(1, 0)"), std::string::npos) << msg;
 }
