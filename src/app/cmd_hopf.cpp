@@ -76,6 +76,7 @@ HopfCase read_hopf_case(const CaseFile& cf) {
   h.max_restarts = hs.get_int("krylov_restarts", h.max_restarts, 0, 100);
   h.float_basis = hs.get_choice("krylov_basis", "float", {"float", "double"}) == "float";
   h.transfer.float_basis = h.float_basis;
+  h.transfer.stored_operator = h.dynamics.float_newton_matrix;  // "dual": the p-k table without it too
   h.eig.krylov_dim = hs.get_int("eigen_krylov_dim", 30, 4, 500);
   h.eig.n_wanted = hs.get_int("eigen_wanted", 4, 1, 50);
   h.tol = hs.get_double("tolerance", 1e-10, 1e-14, 1e-2);
@@ -285,7 +286,10 @@ std::vector<double> steady_equilibrium(const coupling::AeroelasticSystem& sys, s
     flow.set_free_stream(wf.data());
   }
   Stopwatch clock;
-  const flow::SteadyResult st = flow::solve_steady(flow, wf, sopts, {});
+  const flow::SteadyResult st = flow::solve_steady(flow, wf, sopts, [](const flow::SteadyStep& s) {
+    spdlog::debug("steady step {}: order {}, residual {:.3e}, CFL {:.3g}, {} GMRES (drop {:.1e}), relaxation {:.2f}",
+                  s.step, s.order, s.residual, s.cfl, s.linear_iterations, s.linear_drop, s.relaxation);
+  });
   if (!st.converged) fail("the steady flow at M = {} did not converge: {}", flow.options().mach, st.message);
   spdlog::info("steady flow at M = {}: {:.1f} orders in {} steps ({:.1f} s)", flow.options().mach, st.drop_orders, st.steps,
                clock.seconds());

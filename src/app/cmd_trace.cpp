@@ -98,6 +98,7 @@ struct TraceState {
   // The point before (for the secant predictor; prev_mach = 0 before the second point).
   double prev_mach = 0.0, prev_value = 0.0, prev_omega = 0.0;
   std::vector<double> prev_P1, prev_P2;
+  std::vector<double> prev_wf;  ///< the point before's flow (empty before the third point, or from an older checkpoint)
 };
 
 const char* kColumns[] = {"mach", "mu", "rho_inf", "U_inf", "fsi", "freq_ratio", "omega", "k", "speed_ratio",
@@ -132,6 +133,10 @@ void write_state(std::ostream& o, const TraceState& s) {
   if (s.prev_mach != 0.0)
     for (const auto* v : {&s.prev_P1, &s.prev_P2})
       o.write(reinterpret_cast<const char*>(v->data()), static_cast<std::streamsize>(v->size() * sizeof(double)));
+  // Last, and optional on reading: checkpoints written before the flow predictor end above.
+  const double n_prev_wf = static_cast<double>(s.prev_wf.size());
+  o.write(reinterpret_cast<const char*>(&n_prev_wf), sizeof n_prev_wf);
+  o.write(reinterpret_cast<const char*>(s.prev_wf.data()), static_cast<std::streamsize>(s.prev_wf.size() * sizeof(double)));
 }
 
 TraceState read_state(const std::string& path, std::size_t n_flow, std::size_t n) {
@@ -164,6 +169,13 @@ TraceState read_state(const std::string& path, std::size_t n_flow, std::size_t n
       in.read(reinterpret_cast<char*>(v->data()), static_cast<std::streamsize>(n * sizeof(double)));
     }
   if (!in) fail("{}: the trace checkpoint is truncated", path);
+  double n_prev_wf = 0.0;
+  if (in.read(reinterpret_cast<char*>(&n_prev_wf), sizeof n_prev_wf) && n_prev_wf != 0.0) {
+    if (n_prev_wf != static_cast<double>(n_flow)) fail("{}: the checkpoint's previous flow has {} unknowns, not {}", path, n_prev_wf, n_flow);
+    s.prev_wf.resize(n_flow);
+    in.read(reinterpret_cast<char*>(s.prev_wf.data()), static_cast<std::streamsize>(n_flow * sizeof(double)));
+    if (!in) fail("{}: the trace checkpoint is truncated", path);
+  }
   return s;
 }
 
@@ -189,10 +201,24 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
                  TraceState& s, stability::HopfResult& h, std::vector<double>& p, std::string& why) {
   try {
     const auto sys = model.system(mach);
-    std::vector<double> wf = s.wf;
+    // Secant predictor through the last two points (the last point alone at the start).
+    const double a = s.prev_mach != 0.0 ? (mach - s.mach) / (s.mach - s.prev_mach) : 0.0;
+    const auto extrapolate = [a](const std::vector<double>& x, const std::vector<double>& x_prev) {
+      std::vector<double> y = x;
+      if (a != 0.0 && x_prev.size() == x.size())
+        for (std::size_t i = 0; i < y.size(); ++i) y[i] += a * (x[i] - x_prev[i]);
+      return y;
+    };
+    // The flow starts from the secant through the last two flows (the error O(dM^2), not O(dM)),
+    // or from the last flow where that is not physical (a shock that moved a cell).
+    std::vector<double> wf = extrapolate(s.wf, s.prev_wf);
+    if (!flow::physical_state(wf)) wf = s.wf;
     flow::SteadyOptions warm = sopts;  // from the previous point's flow: start at a large CFL
     warm.cfl_start = std::max(sopts.cfl_start, t.warm_cfl);
     warm.target_residual = s.steady_target;  // as accurate as the first point's, not 10 orders below its start
+    // A warm start that stops improving is abandoned early: the free-stream start below costs
+    // less than the 15 default stall steps at the largest CFL (AGARD coarse beyond M 1).
+    warm.stall_steps = std::min(sopts.stall_steps, 5);
     std::vector<double> w0;
     try {
       w0 = steady_equilibrium(*sys, wf, warm);
@@ -208,14 +234,6 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
     p = {model.mu_fixed, speed_ratio_at(t, model.hc, mach)};
     stability::HopfGuess g;
     g.w = w0;
-    // Secant predictor through the last two points (the last point alone at the start).
-    const double a = s.prev_mach != 0.0 ? (mach - s.mach) / (s.mach - s.prev_mach) : 0.0;
-    const auto extrapolate = [a](const std::vector<double>& x, const std::vector<double>& x_prev) {
-      std::vector<double> y = x;
-      if (a != 0.0)
-        for (std::size_t i = 0; i < y.size(); ++i) y[i] += a * (x[i] - x_prev[i]);
-      return y;
-    };
     g.P1 = extrapolate(s.P1, s.prev_P1);
     g.P2 = extrapolate(s.P2, s.prev_P2);
     g.q = s.q;
@@ -238,6 +256,7 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
       why = h.message;
       return false;
     }
+    s.prev_wf = std::move(s.wf);
     s.wf = std::move(wf);
     return true;
   } catch (const Error& e) {

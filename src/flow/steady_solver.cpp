@@ -80,6 +80,14 @@ std::vector<double> spectral_radius(const EulerSystem& sys, const double* w) {
   return lam;
 }
 
+bool physical_state(const std::vector<double>& w) {
+  for (std::size_t c = 0; c + kNumVars <= w.size(); c += kNumVars) {
+    const Cons<double> U{w[c], w[c + 1], w[c + 2], w[c + 3], w[c + 4]};
+    if (!(U[0] > 0.0) || !(pressure(U) > 0.0)) return false;
+  }
+  return true;
+}
+
 namespace {
 
 /// Largest step fraction keeping every cell's density and pressure within max_change of their
@@ -98,14 +106,6 @@ double relaxation(const std::vector<double>& w, const std::vector<double>& dw, d
     if (std::abs(dp) > max_change * p) alpha = std::min(alpha, max_change * p / std::abs(dp));
   }
   return alpha;
-}
-
-bool physical(const std::vector<double>& w) {
-  for (std::size_t c = 0; c + kNumVars <= w.size(); c += kNumVars) {
-    const Cons<double> U{w[c], w[c + 1], w[c + 2], w[c + 3], w[c + 4]};
-    if (!(U[0] > 0.0) || !(pressure(U) > 0.0)) return false;
-  }
-  return true;
 }
 
 std::string where(const EulerSystem& sys, const ResidualNorm& n) {
@@ -251,7 +251,7 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
 
     st.relaxation = relaxation(w, dw, opts.max_change);
     for (std::size_t i = 0; i < n; ++i) wt[i] = w[i] + st.relaxation * dw[i];
-    bool ok = physical(wt);
+    bool ok = physical_state(wt);
     ResidualNorm rt;
     if (ok) {
       sys.residual(wt.data(), rhs.data());

@@ -63,6 +63,9 @@ struct SteadyResult {
   double jacobian_s = 0.0, ilu_s = 0.0, krylov_s = 0.0;  ///< time spent, summed over steps
 };
 
+/// True if every cell of the flow state w has positive density and pressure (and no NaN).
+bool physical_state(const std::vector<double>& w);
+
 /// Solves R(w) = 0 from the state in w (e.g. the free stream), overwriting w. `progress` is
 /// called after every step. A stalled or diverging solve returns converged = false with a
 /// message naming the cell with the largest residual; it never leaves NaN in w.
