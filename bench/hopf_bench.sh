@@ -19,7 +19,7 @@ for p in "${presets[@]}"; do
   "$build/src/aerohopf" -q hopf examples/agard445/agard445.toml --out "out/bench_hopf_agard_$p" --set grid.preset=$p
   # The least-memory settings: no stored second-order Jacobian, a shorter Krylov basis.
   "$build/src/aerohopf" -q hopf examples/agard445/agard445.toml --out "out/bench_hopf_agard_${p}_lean" \
-    --set grid.preset=$p --set hopf.newton_products=dual --set hopf.krylov_dim=20
+    --set grid.preset=$p --set hopf.newton_products=dual --set hopf.krylov_dim=10
 done
 for g in "33 17" "65 33"; do
   set -- $g
@@ -37,7 +37,7 @@ for p in os.environ["PRESETS"].split():
         h = json.load(open(f"out/bench_hopf_agard_{name}/hopf.json"))
         agard[name] = {k: h[k] for k in keys + ("mu", "rho_inf", "omega", "freq_hz") + tuple(k for k in phase if k in h)}
         agard[name]["start_over_steady"] = h["sweep_s"] / h["steady_s"]
-    agard[p + "_lean"]["settings"] = {"hopf.newton_products": "dual", "hopf.krylov_dim": 20}
+    agard[p + "_lean"]["settings"] = {"hopf.newton_products": "dual", "hopf.krylov_dim": 10}
 json.dump(agard, open("bench/results/hopf_agard.json", "w"), indent=2)
 iso = {}
 for g in ("33x17", "65x33"):

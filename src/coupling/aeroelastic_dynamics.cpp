@@ -54,23 +54,21 @@ class CoupledBlockPreconditioner : public stability::ShiftedSolver {
     AEROHOPF_CHECK(std::isfinite(std::abs(schur_.determinant())) && std::abs(schur_.determinant()) > 0.0,
                    "coupled preconditioner: the structural Schur complement is singular at sigma = {} + {}i",
                    sigma.real(), sigma.imag());
-    zr_.resize(static_cast<Eigen::Index>(nf_));
-    zi_.resize(static_cast<Eigen::Index>(nf_));
   }
 
   void solve(const double* r_re, const double* r_im, double* z_re, double* z_im) override {
-    flow_->solve(r_re, r_im, zr_.data(), zi_.data());
     const auto ns = static_cast<Eigen::Index>(ns_);
     const auto nf = static_cast<Eigen::Index>(nf_);
+    // The flow rows' solve goes straight into z (z does not alias r), then is corrected in place.
+    flow_->solve(r_re, r_im, z_re, z_im);
+    const Eigen::Map<const Eigen::VectorXd> zr(z_re, nf), zi(z_im, nf);
     Eigen::VectorXcd t(ns);
     for (Eigen::Index i = 0; i < ns; ++i) t[i] = Complex(r_re[nf + i], r_im[nf + i]);
-    t -= (asf_ * zr_).cast<Complex>() + Complex(0.0, 1.0) * (asf_ * zi_).cast<Complex>();
+    t -= (asf_ * zr).cast<Complex>() + Complex(0.0, 1.0) * (asf_ * zi).cast<Complex>();
     const Eigen::VectorXcd zs = schur_.solve(t);
     const Eigen::VectorXd zs_re = zs.real(), zs_im = zs.imag();
     // z_f = z_f' - Y z_s (complex product)
     Eigen::Map<Eigen::VectorXd> out_re(z_re, nf), out_im(z_im, nf);
-    out_re = zr_;
-    out_im = zi_;
     for (Eigen::Index c = 0; c < ns; ++c) {  // column by column: no double copy of Y
       out_re -= yre_.col(c).cast<double>() * zs_re[c] - yim_.col(c).cast<double>() * zs_im[c];
       out_im -= yre_.col(c).cast<double>() * zs_im[c] + yim_.col(c).cast<double>() * zs_re[c];
@@ -88,7 +86,6 @@ class CoupledBlockPreconditioner : public stability::ShiftedSolver {
   Eigen::SparseMatrix<double, Eigen::RowMajor> asf_;
   Eigen::MatrixXf yre_, yim_;
   Eigen::PartialPivLU<Eigen::MatrixXcd> schur_;
-  Eigen::VectorXd zr_, zi_;
 };
 
 /// (A - sigma I)^{-1} to a tight tolerance: GMRES on the real 2N form with the exact coupled

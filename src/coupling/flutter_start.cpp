@@ -26,11 +26,15 @@ constexpr double kPi = 3.14159265358979323846;
 /// preconditioner; then mixed-precision refinement: the residual from `exact` (A x for a complex
 /// x as the pair [x_re; x_im], in double), and corrections solved with A2 again, until it meets
 /// o.rel_tol (A2's rounding alone leaves about 2e-6).
-Eigen::MatrixXcd shifted_flow_solve(const flow::FloatBlockMatrix& A2, const detail::FlowShiftedIlu& pre, double omega,
-                                    const Eigen::MatrixXcd& B, const TransferOptions& o, long& iterations,
-                                    const std::function<void(const double*, double*)>& exact,
-                                    const Eigen::MatrixXcd* guess = nullptr) {
-  const std::size_t n = static_cast<std::size_t>(A2.rows());
+/// The right-hand sides come column by column from `rhs` (b = re + i im), and Y holds the
+/// solutions: one n x cols complex matrix in memory, not two (Y on entry is the initial guess
+/// when `warm` and of that shape).
+using RhsColumn = std::function<void(Eigen::Index column, double* re, double* im)>;
+/// A2 null: GMRES applies `exact` itself (no stored operator; the refinement then has nothing to do).
+void shifted_flow_solve(std::size_t n, const flow::FloatBlockMatrix* A2, const detail::FlowShiftedIlu& pre,
+                        double omega, Eigen::Index cols, const RhsColumn& rhs, const TransferOptions& o,
+                        long& iterations, const std::function<void(const double*, double*)>& exact,
+                        Eigen::MatrixXcd& Y, bool warm) {
   sundials::Context ctx;
   sundials::KrylovOptions ko;
   ko.restart = o.restart;
@@ -46,8 +50,12 @@ Eigen::MatrixXcd shifted_flow_solve(const flow::FloatBlockMatrix& A2, const deta
     }
   };
   const auto apply = [&](const double* in, double* out) {
-    A2.multiply(in, out);
-    A2.multiply(in + n, out + n);
+    if (A2) {
+      A2->multiply(in, out);
+      A2->multiply(in + n, out + n);
+    } else {
+      exact(in, out);
+    }
     add_shift(in, out);
   };
   const auto norm = [](const std::vector<double>& v) {
@@ -56,15 +64,13 @@ Eigen::MatrixXcd shifted_flow_solve(const flow::FloatBlockMatrix& A2, const deta
     return std::sqrt(s);
   };
   const auto precond = [&](const double* in, double* out) { pre.solve(in, in + n, out, out + n); };
-  Eigen::MatrixXcd Y(B.rows(), B.cols());
+  warm = warm && Y.rows() == static_cast<Eigen::Index>(n) && Y.cols() == cols;
+  if (!warm) Y.resize(static_cast<Eigen::Index>(n), cols);
   std::vector<double> b(2 * n), x(2 * n), r(2 * n), dx(2 * n);
-  for (Eigen::Index c = 0; c < B.cols(); ++c) {
+  for (Eigen::Index c = 0; c < cols; ++c) {
+    rhs(c, b.data(), b.data() + n);
     for (std::size_t i = 0; i < n; ++i) {
-      b[i] = B(static_cast<Eigen::Index>(i), c).real();
-      b[n + i] = B(static_cast<Eigen::Index>(i), c).imag();
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      const Complex g = guess ? (*guess)(static_cast<Eigen::Index>(i), c) : Complex(0.0, 0.0);
+      const Complex g = warm ? Y(static_cast<Eigen::Index>(i), c) : Complex(0.0, 0.0);
       x[i] = g.real();
       x[n + i] = g.imag();
     }
@@ -104,7 +110,6 @@ Eigen::MatrixXcd shifted_flow_solve(const flow::FloatBlockMatrix& A2, const deta
     }
     for (std::size_t i = 0; i < n; ++i) Y(static_cast<Eigen::Index>(i), c) = Complex(x[i], x[n + i]);
   }
-  return Y;
 }
 
 }  // namespace
@@ -122,8 +127,12 @@ AeroTransfer::AeroTransfer(const AeroelasticSystem& sys, const double* w0, doubl
   // converges on the exact products). A first-order table's operator is the ILU's matrix.
   // Order 2 keeps only the operator and assembles the first-order Jacobian again for each
   // frequency's block ILU (0.15 s on AGARD coarse, against 17 MB kept).
-  A_ = flow::FloatBlockMatrix(flow::jacobian_pattern(sys.flow(), o.order));
-  sys.flow_jacobian(w0, o.order, A_);
+  // Without the stored operator (o.stored_operator false, order 2), GMRES applies the exact
+  // (dual-number) product: 31 MB less on AGARD coarse, each iteration dearer.
+  if (o.stored_operator || o.order == 1) {
+    A_ = flow::FloatBlockMatrix(flow::jacobian_pattern(sys.flow(), o.order));
+    sys.flow_jacobian(w0, o.order, A_);
+  }
   sys.structure_derivatives(w0, &Afs_, &dQds_);
   dQdw_ = sys.force_flow_jacobian(w0);
   // Chebyshev-Lobatto nodes, ascending, and their barycentric weights (-1)^j, halved at the ends.
@@ -175,9 +184,16 @@ Eigen::MatrixXcd AeroTransfer::solve_transfer(double omega, const TransferOption
   const Eigen::Index n = Afs_.cols() / 2;
   const Complex iw(0.0, omega);
   // Structural motion x_s = [q; i omega q]: the flow responds to A_fs,q + i omega A_fs,qdot.
-  const Eigen::MatrixXcd B = Afs_.leftCols(n).cast<Complex>() + iw * Afs_.rightCols(n).cast<Complex>();
-  Y = shifted_flow_solve(A_, *preconditioner(omega), omega, B, o, iterations_, exact_product(),
-                         Y.cols() == n ? &Y : nullptr);
+  // Column c of b = A_fs,q + i omega A_fs,qdot, formed as it is solved.
+  shifted_flow_solve(
+      sys_.n_flow(), operator_matrix(), *preconditioner(omega), omega, n,
+      [&](Eigen::Index c, double* re, double* im) {
+        for (Eigen::Index i = 0; i < Afs_.rows(); ++i) {
+          re[i] = Afs_(i, c);
+          im[i] = omega * Afs_(i, n + c);
+        }
+      },
+      o, iterations_, exact_product(), Y, true);
   solves_ += static_cast<int>(n);
   const Eigen::MatrixXcd G =
       dQds_.leftCols(n).cast<Complex>() + iw * dQds_.rightCols(n).cast<Complex>() - dQdw_.cast<Complex>() * Y;
@@ -190,9 +206,19 @@ Eigen::MatrixXcd AeroTransfer::solve_transfer(double omega, const TransferOption
 Eigen::VectorXcd AeroTransfer::flow_response(double omega, const Eigen::VectorXcd& xs) const {
   AEROHOPF_CHECK(xs.size() == Afs_.cols(), "flow_response: {} structural values given, the system has {}", xs.size(),
                  Afs_.cols());
-  const Eigen::MatrixXcd b = Afs_.cast<Complex>() * xs;
+  const Eigen::VectorXcd b = Afs_.cast<Complex>() * xs;
   ++solves_;
-  return -shifted_flow_solve(A_, *preconditioner(omega), omega, b, opts_, iterations_, exact_product()).col(0);
+  Eigen::MatrixXcd Y;
+  shifted_flow_solve(
+      sys_.n_flow(), operator_matrix(), *preconditioner(omega), omega, 1,
+      [&](Eigen::Index, double* re, double* im) {
+        for (Eigen::Index i = 0; i < b.size(); ++i) {
+          re[i] = b[i].real();
+          im[i] = b[i].imag();
+        }
+      },
+      opts_, iterations_, exact_product(), Y, false);
+  return -Y.col(0);
 }
 
 Eigen::MatrixXcd AeroTransfer::at(double omega) const {

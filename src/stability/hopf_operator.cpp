@@ -4,9 +4,10 @@
 // h ~ eps^(1/3), the optimum when jacobian_times itself is exact (or accurate to ~1e-9).
 #include "hopf_operator.hpp"
 
+#include "fingerprint.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "aerohopf/core/error.hpp"
 #include "aerohopf/core/resources.hpp"
@@ -23,18 +24,6 @@ double dot(const std::vector<double>& a, const double* b) {
   return s;
 }
 
-/// FNV-1a over the 64-bit words of v: tells whether linearise() saw this u before, without
-/// keeping a copy of it.
-std::uint64_t fingerprint(const double* v, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t b;
-    std::memcpy(&b, v + i, sizeof b);
-    h = (h ^ b) * 1099511628211ULL;
-  }
-  return h;
-}
-
 double rms(const double* v, std::size_t n) {
   double s = 0.0;
   for (std::size_t i = 0; i < n; ++i) s += v[i] * v[i];
@@ -44,8 +33,10 @@ double rms(const double* v, std::size_t n) {
 }  // namespace
 
 HopfOperator::HopfOperator(const DynamicalSystem& sys, std::vector<double> p, const HopfGuess& g, const HopfOptions& o,
-                           JacobianLevel level)
-    : sys_(sys), p_(std::move(p)), q_(g.q), w0_(g.w), k_(o.k_mu), n_(sys.size()),
+                           JacobianLevel level, bool borrow)
+    : sys_(sys), p_(std::move(p)), q_store_(borrow ? std::vector<double>() : g.q),
+      w0_store_(borrow ? std::vector<double>() : g.w), q_(borrow ? g.q : q_store_), w0_(borrow ? g.w : w0_store_),
+      k_(o.k_mu), n_(sys.size()),
       off_p1_(o.form == HopfForm::Full ? sys.size() : 0), full_(o.form == HopfForm::Full), level_(level) {
   for (auto* v : {&ap1_mu_, &ap2_mu_, &zr_, &zi_, &z_mu_re_, &z_mu_im_, &z_om_re_, &z_om_im_}) v->assign(n_, 0.0);
   if (full_)

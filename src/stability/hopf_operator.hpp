@@ -13,8 +13,9 @@ namespace aerohopf::stability::detail {
 
 class HopfOperator {
  public:
+  /// borrow: view guess.q and guess.w instead of copying them (guess must then outlive this).
   HopfOperator(const DynamicalSystem& sys, std::vector<double> p, const HopfGuess& guess, const HopfOptions& o,
-               JacobianLevel level);
+               JacobianLevel level, bool borrow = false);
   std::size_t size() const { return off_p1_ + 2 * n_ + 2; }
   /// Packs a guess into the unknown vector.
   std::vector<double> pack(const HopfGuess& g) const;
@@ -36,7 +37,8 @@ class HopfOperator {
   /// z ~ R_A'^{-1} r by block elimination: the equilibrium rows with A^{-1} (full form), then the
   /// eigenvector rows with M = A - i omega I (real form), bordered by the (mu, omega) columns
   /// and a 2x2 Schur system for (dmu, domega) from the rows q^T P1, q^T P2. Exact when the
-  /// shifted solvers are exact and the setup point is the current iterate.
+  /// shifted solvers are exact and the setup point is the current iterate. The reduced form
+  /// allows z == r.
   void precondition(const double* r, double* z);
 
  private:
@@ -50,7 +52,10 @@ class HopfOperator {
   void d_ap_dw(const State& s, const double* dw, double* d1, double* d2);
 
   const DynamicalSystem& sys_;
-  std::vector<double> p_, q_, w0_;
+  std::vector<double> p_;
+  std::vector<double> q_store_, w0_store_;  // the copies, unless borrowed (declared before the views)
+  const std::vector<double>& q_;
+  const std::vector<double>& w0_;
   std::size_t k_, n_, off_p1_;
   bool full_;
   JacobianLevel level_;

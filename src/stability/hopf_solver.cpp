@@ -125,7 +125,7 @@ HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const H
     ++out.attempts;
     std::string why;
     try {
-      detail::HopfOperator op(sys, p, guess, options, att.level);
+      detail::HopfOperator op(sys, p, guess, options, att.level, /*borrow=*/true);  // guess outlives op
       std::vector<double> u = op.pack(guess);
       memory_probe("Hopf operator allocated");
       NewtonProblem prob;
@@ -133,6 +133,7 @@ HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const H
       prob.jacobian_times = [&](const double* x, const double* v, double* jv) { op.jacobian_times(x, v, jv); };
       prob.setup = [&](const double* x) { op.setup(x); };
       prob.precondition = [&](const double*, const double* r, double* z) { op.precondition(r, z); };
+      prob.precondition_in_place = options.form == HopfForm::Reduced;  // HopfOperator::precondition
       sun::Context ctx;
       NewtonResult nr = newton_krylov(ctx, u, prob, att.newton);
       out.newton_steps = nr.iterations;

@@ -18,6 +18,7 @@
 #include "aerohopf/core/resources.hpp"
 #include "aerohopf/sundials/float_gmres.hpp"
 #include "aerohopf/sundials/nvector.hpp"
+#include "fingerprint.hpp"
 #include "aerohopf/sundials/trampoline.hpp"
 
 namespace aerohopf::stability {
@@ -36,14 +37,15 @@ struct LsDeleter {
 struct Session {
   const NewtonProblem* problem = nullptr;
   std::size_t n = 0;
-  std::vector<double> fscale, uscale;
+  std::vector<double> fscale, uscale;  // uscale is empty when it equals fscale (both all ones by default)
   void* mem = nullptr;
   sun::CallbackGuard guard;
   NewtonResult* result = nullptr;
   std::string kinsol_message;
-  std::vector<double> step_start, last_f_u, z;
+  std::vector<double> step_start, z;
+  std::uint64_t last_f_hash = 0;  // fingerprint of the point of the latest residual evaluation
   double last_f_norm = 0.0;
-  bool has_f = false;  // last_f_u holds the point of the latest residual evaluation
+  bool has_f = false;  // last_f_hash is set
   long lin_at_step_start = 0;
   bool in_step = false;
 
@@ -65,7 +67,7 @@ struct Session {
     lin_at_step_start = nli;
     step_start.assign(u, u + n);
     in_step = true;
-    if (!has_f || !std::equal(u, u + n, last_f_u.begin())) {  // not seen by the residual: evaluate it
+    if (!has_f || detail::fingerprint(u, n) != last_f_hash) {  // not seen by the residual: evaluate it
       std::vector<double> f(n);
       problem->residual(u, f.data());
       last_f_norm = scaled_max(f.data());
@@ -86,7 +88,7 @@ int sys_fn(N_Vector u, N_Vector f, void* user) {
     for (std::size_t i = 0; i < s.n; ++i) {
       if (!std::isfinite(ff[i])) throw sun::RecoverableError(fmt::format("residual component {} is not finite", i));
     }
-    s.last_f_u.assign(uu, uu + s.n);
+    s.last_f_hash = detail::fingerprint(uu, s.n);
     s.has_f = true;
     s.last_f_norm = s.scaled_max(ff);
   });
@@ -115,6 +117,10 @@ int psolve_fn(N_Vector u, N_Vector, N_Vector, N_Vector, N_Vector v, void* user) 
   return s.guard.run(sun::CallbackKind::Other, [&] {
     s.note_iterate(sun::data(u));
     double* vv = sun::data(v);
+    if (s.problem->precondition_in_place) {
+      s.problem->precondition(sun::data(u), vv, vv);
+      return;
+    }
     s.problem->precondition(sun::data(u), vv, s.z.data());
     std::copy(s.z.begin(), s.z.end(), vv);
   });
@@ -231,7 +237,8 @@ void summarise(Session& s, const std::vector<double>& u, const NewtonOptions& o,
   r.last_step = 0.0;
   if (s.in_step) {
     for (std::size_t i = 0; i < s.n; ++i) {
-      const double d = std::abs(u[i] - s.step_start[i]) / (std::abs(u[i]) + 1.0 / s.uscale[i]);
+      const double us = s.uscale.empty() ? s.fscale[i] : s.uscale[i];
+      const double d = std::abs(u[i] - s.step_start[i]) / (std::abs(u[i]) + 1.0 / us);
       r.last_step = std::max(r.last_step, d);
     }
   }
@@ -273,12 +280,13 @@ NewtonResult newton_krylov(sun::Context& ctx, std::vector<double>& u, const Newt
   s.problem = &problem;
   s.n = u.size();
   s.result = &result;
-  s.uscale = options.u_scale.empty() ? std::vector<double>(s.n, 1.0) : options.u_scale;
   s.fscale = options.f_scale.empty() ? std::vector<double>(s.n, 1.0) : options.f_scale;
-  s.z.resize(s.n);
+  if (!(options.u_scale.empty() && options.f_scale.empty()))  // else one vector of ones serves both
+    s.uscale = options.u_scale.empty() ? std::vector<double>(s.n, 1.0) : options.u_scale;
+  if (!problem.precondition_in_place) s.z.resize(s.n);
   const auto n = static_cast<sun::index>(s.n);
   auto u_view = sun::make_view(ctx, u.data(), n);
-  auto us_view = sun::make_view(ctx, s.uscale.data(), n);
+  auto us_view = sun::make_view(ctx, s.uscale.empty() ? s.fscale.data() : s.uscale.data(), n);
   auto fs_view = sun::make_view(ctx, s.fscale.data(), n);
   const bool precond = static_cast<bool>(problem.precondition);
   std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LsDeleter> ls(make_krylov(u_view.get(), options, precond, ctx));

@@ -74,6 +74,22 @@ TEST(FlutterStart, TransferInterpolationConvergesToDirectSolves) {
   EXPECT_THROW(h9.at(wmax * 1.01), Error);
 }
 
+TEST(FlutterStart, MatrixFreeTransferEqualsTheRefinedStoredOperatorSolve) {
+  // Two routes to the same flow solves: GMRES on the float-stored second-order operator with
+  // mixed-precision refinement against the exact product, and GMRES on the exact product itself
+  // (stored_operator = false, the least-memory setting). Both meet rel_tol = 1e-9.
+  const Slab s = isogai_slab();
+  coupling::TransferOptions stored, free;
+  stored.points = free.points = 3;
+  free.stored_operator = false;
+  const coupling::AeroTransfer hs(*s.sys, s.w0.data(), 0.0, 0.6, stored), hf(*s.sys, s.w0.data(), 0.0, 0.6, free);
+  EXPECT_NE(hs.operator_matrix(), nullptr);
+  EXPECT_EQ(hf.operator_matrix(), nullptr);
+  const double e = relative_error(hf.evaluate(0.2437), hs.evaluate(0.2437));
+  std::printf("[ H(iw) ] matrix-free against stored-operator direct evaluation: %.3e\n", e);
+  EXPECT_LT(e, 1e-7);
+}
+
 TEST(FlutterStart, PkCrossingIsTheHopfPointOfTheCoupledSystem) {
   const Slab s = isogai_slab();
   const coupling::AeroelasticDynamics dyn(*s.sys);

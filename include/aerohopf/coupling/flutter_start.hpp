@@ -47,6 +47,9 @@ struct TransferOptions {
   /// table costs a fraction, and the crossing found is the first-order system's Hopf point (the
   /// start of the paper's first-to-second-order switching).
   int order = 2;
+  /// Order 2: keep the operator assembled in float (13 blocks per cell), or apply the exact
+  /// product matrix-free (less memory, dearer iterations; hopf.newton_products = "dual").
+  bool stored_operator = true;
 };
 
 /// H(i omega) of the system at the equilibrium w0, tabulated and interpolated (barycentric
@@ -71,6 +74,8 @@ class AeroTransfer {
   double omega_max() const { return nodes_.back(); }
   const std::vector<double>& nodes() const { return nodes_; }
   long gmres_iterations() const { return iterations_; }  ///< over every flow solve so far
+  /// The stored operator, or null when the exact product is applied instead.
+  const flow::FloatBlockMatrix* operator_matrix() const { return A_.block_rows() > 0 ? &A_ : nullptr; }
   int flow_solves() const { return solves_; }
 
  private:

@@ -20,6 +20,8 @@ struct NewtonProblem {
   std::function<void(const double* u)> setup;
   /// z ~ J(u)^{-1} r (right preconditioning); empty for none.
   std::function<void(const double* u, const double* r, double* z)> precondition;
+  /// precondition() accepts z == r: the solver then keeps no scratch vector for it.
+  bool precondition_in_place = false;
 };
 
 struct NewtonOptions {
