@@ -198,6 +198,7 @@ template <int B>
 void ShiftedBlockDilu<B>::solve(const double* r_re, const double* r_im, double* z_re, double* z_im) const {
   using Vec = Eigen::Matrix<double, B, 1>;
   using CVec = Eigen::Matrix<std::complex<double>, B, 1>;
+  using Mat = Eigen::Matrix<double, B, B, Eigen::RowMajor>;
   const int n = block_rows();
   const auto apply_pivot = [&](int i, const Vec& tr, const Vec& ti, Vec& out_r, Vec& out_i) {
     CVec t;
@@ -211,7 +212,7 @@ void ShiftedBlockDilu<B>::solve(const double* r_re, const double* r_im, double* 
     Vec tr = Eigen::Map<const Vec>(r_re + B * i);
     Vec ti = r_im ? Vec(Eigen::Map<const Vec>(r_im + B * i)) : Vec::Zero();
     for (int idx = row_ptr_[i]; idx < first_upper_[i]; ++idx) {
-      const auto a = off_[idx].template cast<double>();
+      const Mat a = off_[idx].template cast<double>();  // cast once, used twice
       tr.noalias() -= a * Eigen::Map<const Vec>(z_re + B * col_idx_[idx]);
       ti.noalias() -= a * Eigen::Map<const Vec>(z_im + B * col_idx_[idx]);
     }
@@ -225,7 +226,7 @@ void ShiftedBlockDilu<B>::solve(const double* r_re, const double* r_im, double* 
     if (first_upper_[i] == row_ptr_[i + 1]) continue;
     Vec sr = Vec::Zero(), si = Vec::Zero();
     for (int idx = first_upper_[i]; idx < row_ptr_[i + 1]; ++idx) {
-      const auto a = off_[idx].template cast<double>();
+      const Mat a = off_[idx].template cast<double>();  // cast once, used twice
       sr.noalias() += a * Eigen::Map<const Vec>(z_re + B * col_idx_[idx]);
       si.noalias() += a * Eigen::Map<const Vec>(z_im + B * col_idx_[idx]);
     }

@@ -59,8 +59,8 @@ class HopfOperator {
   std::size_t k_, n_, off_p1_;
   bool full_;
   JacobianLevel level_;
-  // Memory: the reduced form keeps 10 vectors of n (q, w0, the two (AP)_mu, the two bordering
-  // columns as real and imaginary parts, two scratch), the full form 9 more.
+  // Memory: the reduced form keeps 8 vectors of n (the two (AP)_mu, the two bordering columns as
+  // real and imaginary parts, two scratch) plus q and w0 unless borrowed; the full form 9 more.
   std::uint64_t lin_hash_ = 0;  ///< fingerprint of the u linearised at (not a copy of it)
   std::vector<double> ap1_mu_, ap2_mu_, r_mu_, t1_, t2_;
   bool lin_valid_ = false;
