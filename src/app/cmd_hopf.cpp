@@ -485,8 +485,11 @@ void run_hopf(const CaseArgs& a) {
 
   memory_probe("model built");
   // The rigid steady flow (symmetric case: it is the equilibrium for every mu and speed).
-  std::vector<double> wf;
-  const std::vector<double> w0 = steady_equilibrium(*sys, wf, sopts);
+  std::vector<double> w0;
+  {
+    std::vector<double> wf;  // the flow part alone: not needed past the steady solve
+    w0 = steady_equilibrium(*sys, wf, sopts);
+  }
   const double steady_s = clock.seconds();
 
   const coupling::AeroelasticDynamics dyn(*sys, hc.dynamics);
@@ -499,13 +502,14 @@ void run_hopf(const CaseArgs& a) {
   const double steady_peak = phase_peak_rss_mb();
   const bool phases = reset_phase_peak();
   const stability::HopfGuess guess = bracket(hc, dyn, w0, p, k, values, out, start_info);
+  std::vector<double>().swap(w0);  // guess.w holds a copy (1 MB on AGARD coarse)
   const double sweep_s = clock.seconds() - steady_s;
   memory_probe("eigen start done");
   const double start_peak = phase_peak_rss_mb();
   reset_phase_peak();
   memory_probe("Hopf stage start");
 
-  const stability::HopfOptions ho = hopf_options(hc, dyn, w0, p, k);
+  const stability::HopfOptions ho = hopf_options(hc, dyn, guess.w, p, k);
   Stopwatch hopf_clock;
   nlohmann::json first_order;
   const stability::HopfResult h = solve_flutter_point(hc, dyn, p, guess, ho, sopts, first_order);

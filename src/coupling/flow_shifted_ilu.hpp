@@ -5,6 +5,7 @@
 // 1400 for complex ILU(0) factors; the same preconditioner on the face-neighbour stencil).
 #include <algorithm>
 #include <complex>
+#include <utility>
 #include <vector>
 
 #include "aerohopf/flow/jacobian.hpp"
@@ -26,6 +27,16 @@ class FlowShiftedIlu {
       return;
     }
     complex_ilu_.factor(A, sigma);
+  }
+  /// The same in A's own storage, which A gives up (no copy of the Jacobian at any time).
+  FlowShiftedIlu(linalg::BlockSparseMatrix<kNv, float>&& A, Complex sigma) : complex_(sigma.imag() != 0.0) {
+    if (!complex_) {
+      for (int r = 0; r < A.block_rows(); ++r)
+        A.block_at(A.diagonal_index(r)).diagonal().array() -= static_cast<float>(sigma.real());
+      real_.factor(std::move(A));
+      return;
+    }
+    complex_ilu_.factor(std::move(A), sigma);
   }
 
   void solve(const double* r_re, const double* r_im, double* z_re, double* z_im) const {

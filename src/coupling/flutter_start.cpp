@@ -164,7 +164,7 @@ std::unique_ptr<detail::FlowShiftedIlu> AeroTransfer::preconditioner(double omeg
   // (The second-order operator's own blocks on this stencil instead: GMRES(20) stalls at 0.97 of
   // ||b|| on AGARD coarse at the lowest table frequency. The first-order Jacobian it is.)
   sys_.flow_jacobian(w0_.data(), 1, J1);
-  return std::make_unique<detail::FlowShiftedIlu>(J1, Complex(0.0, omega));
+  return std::make_unique<detail::FlowShiftedIlu>(std::move(J1), Complex(0.0, omega));
 }
 
 std::function<void(const double*, double*)> AeroTransfer::exact_product() const {

@@ -147,72 +147,85 @@ void BlockIlu0<B, T>::solve(const V* r, V* z) const {
 template <int B>
 template <class U>
 void ShiftedBlockDilu<B>::factor(const BlockSparseMatrix<B, U>& a, std::complex<double> sigma) {
+  row_ptr_ = a.row_ptr();
+  col_idx_ = a.col_idx();
+  diag_.resize(a.block_rows());
+  for (int r = 0; r < a.block_rows(); ++r) diag_[r] = a.diagonal_index(r);
+  blocks_.resize(a.nnz_blocks());
+  for (int idx = 0; idx < a.nnz_blocks(); ++idx) blocks_[idx] = a.block_at(idx).template cast<float>();
+  factor_in_storage(sigma);
+}
+
+template <int B>
+void ShiftedBlockDilu<B>::factor(Matrix&& a, std::complex<double> sigma) {
+  row_ptr_ = a.row_ptr();
+  col_idx_ = a.col_idx();
+  diag_.resize(a.block_rows());
+  for (int r = 0; r < a.block_rows(); ++r) diag_[r] = a.diagonal_index(r);
+  blocks_ = a.take_storage();
+  factor_in_storage(sigma);
+}
+
+template <int B>
+void ShiftedBlockDilu<B>::factor_in_storage(std::complex<double> sigma) {
   using CBlock = Eigen::Matrix<std::complex<double>, B, B, Eigen::RowMajor>;
-  const int n = a.block_rows();
-  row_ptr_.assign(1, 0);
-  col_idx_.clear();
-  first_upper_.assign(n, 0);
-  off_.clear();
-  pivot_inv_.clear();
-  row_ptr_.reserve(n + 1);
-  col_idx_.reserve(a.nnz_blocks() - n);
-  off_.reserve(a.nnz_blocks() - n);
-  const auto& rp = a.row_ptr();
-  const auto& ci = a.col_idx();
-  for (int i = 0; i < n; ++i) {
-    for (int idx = rp[i]; idx < rp[i + 1]; ++idx) {
-      if (ci[idx] == i) {
-        first_upper_[i] = static_cast<int>(col_idx_.size());
-        continue;
-      }
-      col_idx_.push_back(ci[idx]);
-      off_.push_back(a.block_at(idx).template cast<float>());
-    }
-    row_ptr_.push_back(static_cast<int>(col_idx_.size()));
-  }
+  const int n = static_cast<int>(diag_.size());
+  const auto fail_clear = [&] {  // a failed factor leaves the object unfactored
+    diag_.clear();
+    typename Matrix::BlockStorage().swap(blocks_);
+  };
   // Where row k holds column i (k < i): A_ki, for the pivot update of row i.
   const auto find = [&](int k, int i) {
-    for (int idx = first_upper_[k]; idx < row_ptr_[k + 1]; ++idx)
+    for (int idx = diag_[k] + 1; idx < row_ptr_[k + 1]; ++idx)
       if (col_idx_[idx] == i) return idx;
+    fail_clear();
     fail("ShiftedBlockDilu: the pattern is not structurally symmetric (block ({}, {}) is stored, ({}, {}) is not)", i,
          k, k, i);
   };
-  pivot_inv_.resize(n);
+  const auto pivot = [&](int k) {
+    return CBlock(blocks_[diag_[k]].template cast<std::complex<double>>() +
+                  std::complex<double>(0.0, 1.0) * pivot_im_[k].template cast<std::complex<double>>());
+  };
+  pivot_im_.resize(n);
   for (int i = 0; i < n; ++i) {
-    CBlock d = a.block_at(a.diagonal_index(i)).template cast<std::complex<double>>();
+    CBlock d = blocks_[diag_[i]].template cast<std::complex<double>>();
     d.diagonal().array() -= sigma;
-    for (int idx = row_ptr_[i]; idx < first_upper_[i]; ++idx) {
+    for (int idx = row_ptr_[i]; idx < diag_[i]; ++idx) {
       const int k = col_idx_[idx];
-      const CBlock dk = pivot_inv_[k].template cast<std::complex<double>>();
-      d.noalias() -= off_[idx].template cast<std::complex<double>>() * dk *
-                     off_[find(k, i)].template cast<std::complex<double>>();
+      d.noalias() -= blocks_[idx].template cast<std::complex<double>>() * pivot(k) *
+                     blocks_[find(k, i)].template cast<std::complex<double>>();
     }
-    if (!all_finite(d)) fail("ShiftedBlockDilu: pivot block of block row {} is not finite", i);
+    if (!all_finite(d)) {
+      fail_clear();
+      fail("ShiftedBlockDilu: pivot block of block row {} is not finite", i);
+    }
     const double scale = d.cwiseAbs().maxCoeff();
-    if (!invert_block<B>(d)) fail("ShiftedBlockDilu: pivot block of block row {} is singular (max |entry| {:.3e})", i, scale);
-    pivot_inv_[i] = d.template cast<std::complex<float>>();
+    if (!invert_block<B>(d)) {
+      fail_clear();
+      fail("ShiftedBlockDilu: pivot block of block row {} is singular (max |entry| {:.3e})", i, scale);
+    }
+    blocks_[diag_[i]] = d.real().template cast<float>();
+    pivot_im_[i] = d.imag().template cast<float>();
   }
 }
 
 template <int B>
 void ShiftedBlockDilu<B>::solve(const double* r_re, const double* r_im, double* z_re, double* z_im) const {
   using Vec = Eigen::Matrix<double, B, 1>;
-  using CVec = Eigen::Matrix<std::complex<double>, B, 1>;
   using Mat = Eigen::Matrix<double, B, B, Eigen::RowMajor>;
   const int n = block_rows();
+  // (out_r + i out_i) = D_i^{-1} (tr + i ti), D_i^{-1} = P + i Q.
   const auto apply_pivot = [&](int i, const Vec& tr, const Vec& ti, Vec& out_r, Vec& out_i) {
-    CVec t;
-    for (int c = 0; c < B; ++c) t[c] = std::complex<double>(tr[c], ti[c]);
-    const CVec y = pivot_inv_[i].template cast<std::complex<double>>() * t;
-    out_r = y.real();
-    out_i = y.imag();
+    const Mat P = blocks_[diag_[i]].template cast<double>(), Q = pivot_im_[i].template cast<double>();
+    out_r.noalias() = P * tr - Q * ti;
+    out_i.noalias() = P * ti + Q * tr;
   };
   // Forward: y_i = D_i^{-1} (r_i - sum_{k<i} A_ik y_k). r_i is read before z_i is written.
   for (int i = 0; i < n; ++i) {
     Vec tr = Eigen::Map<const Vec>(r_re + B * i);
     Vec ti = r_im ? Vec(Eigen::Map<const Vec>(r_im + B * i)) : Vec::Zero();
-    for (int idx = row_ptr_[i]; idx < first_upper_[i]; ++idx) {
-      const Mat a = off_[idx].template cast<double>();  // cast once, used twice
+    for (int idx = row_ptr_[i]; idx < diag_[i]; ++idx) {
+      const Mat a = blocks_[idx].template cast<double>();  // cast once, used twice
       tr.noalias() -= a * Eigen::Map<const Vec>(z_re + B * col_idx_[idx]);
       ti.noalias() -= a * Eigen::Map<const Vec>(z_im + B * col_idx_[idx]);
     }
@@ -223,10 +236,10 @@ void ShiftedBlockDilu<B>::solve(const double* r_re, const double* r_im, double* 
   }
   // Backward: z_i = y_i - D_i^{-1} sum_{j>i} A_ij z_j.
   for (int i = n - 1; i >= 0; --i) {
-    if (first_upper_[i] == row_ptr_[i + 1]) continue;
+    if (diag_[i] + 1 == row_ptr_[i + 1]) continue;
     Vec sr = Vec::Zero(), si = Vec::Zero();
-    for (int idx = first_upper_[i]; idx < row_ptr_[i + 1]; ++idx) {
-      const Mat a = off_[idx].template cast<double>();  // cast once, used twice
+    for (int idx = diag_[i] + 1; idx < row_ptr_[i + 1]; ++idx) {
+      const Mat a = blocks_[idx].template cast<double>();  // cast once, used twice
       sr.noalias() += a * Eigen::Map<const Vec>(z_re + B * col_idx_[idx]);
       si.noalias() += a * Eigen::Map<const Vec>(z_im + B * col_idx_[idx]);
     }

@@ -232,3 +232,27 @@ TEST(ShiftedBlockDilu, StructurallyUnsymmetricPatternThrowsNamingTheBlocks) {
   EXPECT_NE(msg.find("not structurally symmetric"), std::string::npos) << msg;
   EXPECT_NE(msg.find("(1, 0)"), std::string::npos) << msg;
 }
+
+TEST(ShiftedBlockDilu, FactorInTheMatrixOwnStorageEqualsTheCopyingFactor) {
+  // The Hopf preconditioner factors the float Jacobian in its own storage, so that the matrix and
+  // a copy of its blocks never coexist. Same arithmetic on the same float values: the solves
+  // agree bit for bit, and the matrix has given its blocks up.
+  std::mt19937 rng(11);
+  BlockSparseMatrix<5> a(five_point_pattern(10, 7));
+  fill_random(a, rng);
+  make_diagonally_dominant(a, 0.2);
+  BlockSparseMatrix<5, float> af = BlockSparseMatrix<5, float>::same_pattern(a);
+  for (int idx = 0; idx < a.nnz_blocks(); ++idx) af.block_at(idx) = a.block_at(idx).cast<float>();
+  const std::complex<double> sigma(0.1, 0.7);
+  ShiftedBlockDilu<5> copied, in_place;
+  copied.factor(af, sigma);
+  in_place.factor(std::move(af), sigma);
+  EXPECT_EQ(af.take_storage().size(), 0u);
+  ASSERT_EQ(in_place.block_rows(), copied.block_rows());
+  const Eigen::VectorXd br = random_vector(a.rows(), rng), bi = random_vector(a.rows(), rng);
+  Eigen::VectorXd zr(a.rows()), zi(a.rows()), yr(a.rows()), yi(a.rows());
+  copied.solve(br.data(), bi.data(), zr.data(), zi.data());
+  in_place.solve(br.data(), bi.data(), yr.data(), yi.data());
+  EXPECT_EQ((zr - yr).lpNorm<Eigen::Infinity>(), 0.0);
+  EXPECT_EQ((zi - yi).lpNorm<Eigen::Infinity>(), 0.0);
+}

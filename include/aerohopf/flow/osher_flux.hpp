@@ -13,6 +13,21 @@ namespace aerohopf::flow {
 
 namespace detail {
 
+// With gamma = 1.4 the isentropic exponents 2 gamma / (gamma - 1) = 7 and 2 / (gamma - 1) = 5 are
+// integers: products instead of pow, which took a quarter of a steady solve's time.
+static_assert(kGamma == 1.4, "osher_flux: pow5 and pow7 stand for the exponents of gamma = 1.4");
+template <class T>
+T pow5(const T& x) {
+  const T x2 = x * x;
+  return x2 * x2 * x;
+}
+template <class T>
+T pow7(const T& x) {
+  const T x2 = x * x;
+  const T x3 = x2 * x;
+  return x3 * x3 * x;
+}
+
 /// One state on the Osher path in the face frame: density, normal velocity relative to the
 /// face, pressure, and the (absolute) tangential velocity it carries.
 template <class T>
@@ -77,7 +92,7 @@ void osher_intermediate(const OsherState<T>& L, const T& cL, const OsherState<T>
   using std::pow;
   constexpr double gm1 = kGamma - 1.0;
   constexpr double z = gm1 / (2.0 * kGamma);  // c ~ p^z at fixed entropy
-  constexpr double rho_exp = 2.0 / gm1;       // rho ~ c^(2/(gamma-1)) at fixed entropy
+  // rho ~ c^(2/(gamma-1)) = c^5 at fixed entropy, p ~ c^(1/z) = c^7
   // c23 / c13 at equal pressure, from the two isentropes.
   const T beta = (cR / cL) * pow(L.p / R.p, z);
   T num = 0.5 * gm1 * (L.w - R.w) + cL + cR;
@@ -90,9 +105,10 @@ void osher_intermediate(const OsherState<T>& L, const T& cL, const OsherState<T>
   // Average of the two invariant relations (equal unless clamped): keeps the path symmetric
   // under swapping the sides and reversing the normal.
   const T w_star = 0.5 * (L.w + R.w) + (cL - c13 - cR + c23) / gm1;
-  const T p_star = L.p * pow(c13 / cL, 1.0 / z);
-  s13 = {L.rho * pow(c13 / cL, rho_exp), w_star, p_star, L.ut};
-  s23 = {R.rho * pow(c23 / cR, rho_exp), w_star, p_star, R.ut};
+  const T r13 = c13 / cL;
+  const T p_star = L.p * pow7(r13);  // (c13 / cL)^(1 / z)
+  s13 = {L.rho * pow5(r13), w_star, p_star, L.ut};
+  s23 = {R.rho * pow5(T(c23 / cR)), w_star, p_star, R.ut};
 }
 
 }  // namespace detail
@@ -102,7 +118,6 @@ void osher_intermediate(const OsherState<T>& L, const T& cL, const OsherState<T>
 /// A the flux Jacobian in the face frame (normal velocity u.n - q/|S|). F(U, U) = F(U).S - U q.
 template <class T, class G>
 Cons<T> osher_flux(const Cons<T>& UL, const Cons<T>& UR, const FaceGeomT<G>& f) {
-  using std::pow;
   using std::sqrt;
   using OS = detail::OsherState<T>;
   constexpr double gm1 = kGamma - 1.0;
@@ -123,7 +138,7 @@ Cons<T> osher_flux(const Cons<T>& UL, const Cons<T>& UR, const FaceGeomT<G>& f) 
   // c = (gamma-1)/(gamma+1) (u_L + 2 c_L/(gamma-1)).
   const auto sonic1 = [&]() {
     const T cs = (L.w + 2.0 * cL / gm1) * (gm1 / (kGamma + 1.0));
-    const T rho = L.rho * pow(cs / cL, 2.0 / gm1);
+    const T rho = L.rho * detail::pow5(T(cs / cL));  // ^(2 / (gamma - 1))
     return OS{rho, cs, cs * cs * rho / kGamma, L.ut};
   };
   detail::osher_subpath(acc, L, T(L.w - cL), s13, T(s13.w - c13), sonic1, n, vf);
@@ -136,7 +151,7 @@ Cons<T> osher_flux(const Cons<T>& UL, const Cons<T>& UR, const FaceGeomT<G>& f) 
   // c = -(gamma-1)/(gamma+1) (u_R - 2 c_R/(gamma-1)).
   const auto sonic3 = [&]() {
     const T cs = (2.0 * cR / gm1 - R.w) * (gm1 / (kGamma + 1.0));
-    const T rho = R.rho * pow(cs / cR, 2.0 / gm1);
+    const T rho = R.rho * detail::pow5(T(cs / cR));  // ^(2 / (gamma - 1))
     return OS{rho, -cs, cs * cs * rho / kGamma, R.ut};
   };
   detail::osher_subpath(acc, s23, T(s23.w + c23), R, T(R.w + cR), sonic3, n, vf);

@@ -77,30 +77,35 @@ class BlockIlu0 {
 
 /// Block D-ILU of a real matrix shifted by a complex sigma: M = (D + L) D^{-1} (D + U), where L
 /// and U are A's own off-diagonal blocks (kept in float) and only the pivots
-/// D_i = A_ii - sigma I - sum_{k < i} A_ik D_k^{-1} A_ki are computed (complex<float>, stored
-/// inverted). On a pattern where ILU(0) updates no off-diagonal block (the face-neighbour
-/// stencil of a structured grid: its cell graph has no triangles), M is ILU(0) of A - sigma I,
-/// in 4 (nnz - n) + 8 n block entries instead of 8 nnz: 800 against 1400 bytes per cell for a
-/// 7-point 5 x 5 stencil. Requires a structurally symmetric pattern (a_ik stored => a_ki stored).
+/// D_i = A_ii - sigma I - sum_{k < i} A_ik D_k^{-1} A_ki are computed (stored inverted, in
+/// float: the real part in A's diagonal slot, the imaginary part beside). On a pattern where
+/// ILU(0) updates no off-diagonal block (the face-neighbour stencil of a structured grid: its
+/// cell graph has no triangles), M is ILU(0) of A - sigma I, in 4 (nnz + n) block entries
+/// instead of 8 nnz: 800 against 1400 bytes per cell for a 7-point 5 x 5 stencil. Requires a
+/// structurally symmetric pattern (a_ik stored => a_ki stored).
 template <int B>
 class ShiftedBlockDilu {
  public:
-  using Off = Eigen::Matrix<float, B, B, Eigen::RowMajor>;
-  using Pivot = Eigen::Matrix<std::complex<float>, B, B, Eigen::RowMajor>;
+  using Matrix = BlockSparseMatrix<B, float>;
+  using Block = typename Matrix::Block;
 
   /// Throws aerohopf::Error naming the block row if a pivot is singular or not finite, or if the
   /// pattern is not structurally symmetric.
   template <class U>
   void factor(const BlockSparseMatrix<B, U>& a, std::complex<double> sigma);
+  /// The same in a's own storage, which a gives up: no copy of the matrix exists at any time.
+  void factor(Matrix&& a, std::complex<double> sigma);
   /// z = M^{-1} r on split complex vectors (r_im null: zero) of length B * block_rows(); z may
   /// be r. Allocation-free.
   void solve(const double* r_re, const double* r_im, double* z_re, double* z_im) const;
-  int block_rows() const { return static_cast<int>(pivot_inv_.size()); }
+  int block_rows() const { return static_cast<int>(diag_.size()); }
 
  private:
-  std::vector<int> row_ptr_, col_idx_, first_upper_;  // the off-diagonal pattern; row i's upper part starts at first_upper_[i]
-  std::vector<Off, Eigen::aligned_allocator<Off>> off_;
-  std::vector<Pivot, Eigen::aligned_allocator<Pivot>> pivot_inv_;
+  // blocks_ holds the matrix values on entry
+  void factor_in_storage(std::complex<double> sigma);
+  std::vector<int> row_ptr_, col_idx_, diag_;  // A's pattern; diag_[i]: row i's diagonal slot
+  typename Matrix::BlockStorage blocks_;       // A's off-diagonal blocks; Re D_i^{-1} in the diagonal slots
+  typename Matrix::BlockStorage pivot_im_;     // Im D_i^{-1}
 };
 
 extern template class ShiftedBlockDilu<5>;
