@@ -294,7 +294,10 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
       best = rn.l2;
       since_best = 0;
     } else if (cfl >= 1e4 * opts.cfl_start && ++since_best >= opts.stall_steps) {  // Newton regime only
-      res.message = fmt::format("stalled: no new residual minimum in {} steps; {}", opts.stall_steps, where(sys, rn));
+      const double target = std::max(res.residual0 * std::pow(10.0, -opts.drop_orders), opts.target_residual);
+      res.message = fmt::format("stalled at CFL {:.3g}: no new residual minimum in {} steps (residual {:.3e}, best {:.3e}, "
+                                "target {:.3e}); {}",
+                                cfl, opts.stall_steps, rn.l2, best, target, where(sys, rn));
       break;
     }
   }

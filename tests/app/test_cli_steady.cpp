@@ -2,6 +2,7 @@
 // errors for bad flow input.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -65,4 +66,25 @@ TEST(CliSteady, UnconvergedSolveSaysWhereAndWritesNoNaN) {
   EXPECT_NE(summary.find("\"converged\": false"), std::string::npos) << summary;
   EXPECT_EQ(summary.find("NaN"), std::string::npos);
   EXPECT_EQ(summary.find("nan"), std::string::npos);
+}
+
+TEST(CliSteady, StallReportsItsResidualBestAndTarget) {
+  // 16 orders is below the round-off floor (about 15 on the tiny grid): the solve stalls at the
+  // largest CFL and says at what residual, against which target.
+  const std::string dir = scratch_dir("cli_steady_floor");
+  std::string out;
+  EXPECT_NE(run_cli("steady " + source_path("examples/agard445/agard445.toml") + " --out " + dir +
+                        " --set grid.preset=tiny --set steady.drop_orders=16 --set steady.stall_steps=2",
+                    &out),
+            0);
+  const auto at = out.find("stalled at CFL");
+  ASSERT_NE(at, std::string::npos) << out;
+  double residual = 0.0, best = 0.0, target = 0.0;
+  const auto r = out.find("(residual ", at);
+  ASSERT_NE(r, std::string::npos) << out;
+  ASSERT_EQ(std::sscanf(out.c_str() + r, "(residual %lf, best %lf, target %lf)", &residual, &best, &target), 3) << out;
+  EXPECT_GE(residual, best);
+  EXPECT_GT(best, target);
+  // The target is 16 orders below the start; the stall is within 1-3 orders of it.
+  EXPECT_LT(best, 1e3 * target);
 }
