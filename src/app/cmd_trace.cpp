@@ -94,12 +94,24 @@ double speed_ratio_at(const TraceCase& t, const HopfCase& hc, double mach) {
 struct TraceState {
   double mach = 0.0, value = 0.0, omega = 0.0, step = 0.0;
   double steady_target = 0.0;  ///< the first point's final steady residual: the warm solves' target
+  /// Where the steady flow starts: 0, the secant through the last two flows; 1, the last flow; 2,
+  /// the free stream. It only moves down: to 1 once a secant start stalls (AGARD coarse beyond
+  /// M 1: the extrapolated moving shock starts a 2-cycle of the residual), to 2 after two
+  /// consecutive stalled starts from the last flow (beyond M 1.05 they stall at 4 of 5 points,
+  /// and one converged start saves 2 s where a stalled one costs 7 s).
+  int flow_start = 0;
+  int warm_stalls = 0;  ///< consecutive stalled starts from the last flow
   std::vector<double> wf, P1, P2, q;
   // The point before (for the secant predictor; prev_mach = 0 before the second point).
   double prev_mach = 0.0, prev_value = 0.0, prev_omega = 0.0;
   std::vector<double> prev_P1, prev_P2;
   std::vector<double> prev_wf;  ///< the point before's flow (empty before the third point, or from an older checkpoint)
 };
+
+/// x(mach) = x + a (x - x_prev) on the secant through the last two points (a = 0 at the second).
+double secant_factor(const TraceState& s, double mach) {
+  return s.prev_mach != 0.0 ? (mach - s.mach) / (s.mach - s.prev_mach) : 0.0;
+}
 
 const char* kColumns[] = {"mach", "mu", "rho_inf", "U_inf", "fsi", "freq_ratio", "omega", "k", "speed_ratio",
                           "mass_ratio", "newton_steps", "linear_iterations", "step", "wall_s"};
@@ -202,7 +214,7 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
   try {
     const auto sys = model.system(mach);
     // Secant predictor through the last two points (the last point alone at the start).
-    const double a = s.prev_mach != 0.0 ? (mach - s.mach) / (s.mach - s.prev_mach) : 0.0;
+    const double a = secant_factor(s, mach);
     const auto extrapolate = [a](const std::vector<double>& x, const std::vector<double>& x_prev) {
       std::vector<double> y = x;
       if (a != 0.0 && x_prev.size() == x.size())
@@ -211,23 +223,46 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
     };
     // The flow starts from the secant through the last two flows (the error O(dM^2), not O(dM)),
     // or from the last flow where that is not physical (a shock that moved a cell).
-    std::vector<double> wf = extrapolate(s.wf, s.prev_wf);
-    if (!flow::physical_state(wf)) wf = s.wf;
+    std::vector<double> wf = s.wf;
+    int first = std::max(s.flow_start, 1);
+    if (s.flow_start == 0 && !s.prev_wf.empty()) {
+      std::vector<double> x = extrapolate(s.wf, s.prev_wf);
+      if (flow::physical_state(x)) {
+        wf = std::move(x);
+        first = 0;
+      }
+    }
     flow::SteadyOptions warm = sopts;  // from the previous point's flow: start at a large CFL
     warm.cfl_start = std::max(sopts.cfl_start, t.warm_cfl);
     warm.target_residual = s.steady_target;  // as accurate as the first point's, not 10 orders below its start
     // A warm start that stops improving is abandoned early: the free-stream start below costs
     // less than the 15 default stall steps at the largest CFL (AGARD coarse beyond M 1).
     warm.stall_steps = std::min(sopts.stall_steps, 5);
+    // ... and counted from CFL 1e5, not 1e7: a stalled warm start beyond M 1 cycles at a residual
+    // of ~1e-2 from CFL ~3e5 on (AGARD coarse), and 1e7 took another 9 steps to reach.
+    if (sopts.stall_cfl == 0.0) warm.stall_cfl = 100.0 * warm.cfl_start;
     std::vector<double> w0;
-    try {
-      w0 = steady_equilibrium(*sys, wf, warm);
-    } catch (const Error& e) {  // e.g. a shock that moves too far at once: from the free stream
-      spdlog::warn("trace: the steady flow at M {:.4f} from the previous point's (CFL {:g}) failed ({}); again from "
-                   "the free stream",
-                   mach, warm.cfl_start, e.what());
-      wf.clear();
-      w0 = steady_equilibrium(*sys, wf, sopts);
+    // From the predicted flow; if that fails, from the last flow itself (and no predictor from
+    // then on); last, from the free stream.
+    for (int start = first; start <= 2 && w0.empty(); ++start) {
+      if (start == 2) {
+        wf.clear();
+        w0 = steady_equilibrium(*sys, wf, sopts);
+        break;
+      }
+      if (start == 1 && first == 0) wf = s.wf;
+      try {
+        w0 = steady_equilibrium(*sys, wf, warm);
+        if (start == 1) s.warm_stalls = 0;
+      } catch (const Error& e) {  // e.g. a shock that moves too far at once
+        if (start == 0) s.flow_start = 1;
+        if (start == 1 && ++s.warm_stalls >= 2) s.flow_start = 2;
+        spdlog::warn("trace: the steady flow at M {:.4f} from the {} (CFL {:g}) failed ({}); again from the {}{}", mach,
+                     start == 0 ? "secant through the last two flows" : "last point's flow", warm.cfl_start, e.what(),
+                     start == 0 ? "last point's flow" : "free stream",
+                     start == 0 ? ", and without the secant from here on"
+                                : s.flow_start == 2 ? ", as all later points will be (two stalls in a row)" : "");
+      }
     }
     const coupling::AeroelasticDynamics dyn(*sys, model.hc.dynamics);
     const std::size_t k = model.hc.sweep_speed ? 1 : 0;
@@ -332,7 +367,9 @@ void checkpoint(const std::string& out, const nlohmann::json& rows, nlohmann::js
 
 /// The natural trace's checkpoint: the point's state (flow, mode, the point before).
 void checkpoint(const std::string& out, const TraceState& s, const nlohmann::json& rows) {
-  checkpoint(out, rows, {{"mach", s.mach}, {"steady_target", s.steady_target}},
+  checkpoint(out, rows,
+             {{"mach", s.mach}, {"steady_target", s.steady_target}, {"flow_start", s.flow_start},
+              {"warm_stalls", s.warm_stalls}},
              [&](std::ostream& o) { write_state(o, s); });
 }
 
@@ -349,6 +386,8 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
     rows = j.at("rows");
     s = read_state(out + "/checkpoint/" + j.at("state").get<std::string>(), sys->n_flow(), sys->size());
     s.steady_target = j.value("steady_target", 0.0);
+    s.flow_start = j.value("flow_start", 0);
+    s.warm_stalls = j.value("warm_stalls", 0);
     spdlog::info("trace: resuming after {} points (M = {:.4f}) from {}", rows.size(), s.mach, ck);
   } else {
     stability::HopfResult h;
@@ -372,12 +411,23 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
     std::vector<double> p;
     std::string why;
     bool ok = solve_point(model, t, sopts, mach, next, h, p, why);
-    // Natural steps cannot follow a fold in Mach: past one, Newton lands on another branch.
-    if (ok && (std::abs(h.mu - s.value) > t.max_change * std::abs(s.value) ||
-               std::abs(h.omega - s.omega) > t.max_change * std::abs(s.omega))) {
-      why = fmt::format("the point jumped ({} {:.6g} -> {:.6g}, omega {:.6g} -> {:.6g}; trace.max_change = {}): another "
-                        "branch, or a fold in Mach",
-                        model.hc.sweep_speed ? "U/U_ref" : "mu", s.value, h.mu, s.omega, h.omega, t.max_change);
+    s.flow_start = next.flow_start;  // a stalled start is not tried again, whatever the point did
+    s.warm_stalls = next.warm_stalls;
+    // Natural steps cannot follow a fold in Mach: past one, Newton lands on another branch. The
+    // test is also against the secant prediction, which follows a steep but smooth boundary (AGARD
+    // beyond M 1: mu +38 % from M 1.01 to 1.04, 27 % above the secant's value).
+    const double a = secant_factor(s, mach);
+    const double mu_pred = s.value + a * (s.value - s.prev_value), om_pred = s.omega + a * (s.omega - s.prev_omega);
+    // A jump departs from both the last point and the prediction (the secant overshoots at a
+    // sharp minimum: AGARD's dip at M 0.98).
+    const auto jumped = [&](double x, double last, double pred) {
+      return std::abs(x - last) > t.max_change * std::abs(last) && std::abs(x - pred) > t.max_change * std::abs(pred);
+    };
+    if (ok && (jumped(h.mu, s.value, mu_pred) || jumped(h.omega, s.omega, om_pred))) {
+      why = fmt::format("the point jumped ({} {:.6g} -> {:.6g}, predicted {:.6g}; omega {:.6g} -> {:.6g}, predicted "
+                        "{:.6g}; trace.max_change = {}): another branch, or a fold in Mach",
+                        model.hc.sweep_speed ? "U/U_ref" : "mu", s.value, h.mu, mu_pred, s.omega, h.omega, om_pred,
+                        t.max_change);
       ok = false;
     }
     if (!ok) {

@@ -31,6 +31,7 @@ SteadyOptions read_steady_options(const Section& s) {
   o.max_retries = s.get_int("max_retries", o.max_retries, 0, 50);
   o.jacobian_interval = s.get_int("jacobian_interval", o.jacobian_interval, 1, 1000);
   o.stall_steps = s.get_int("stall_steps", o.stall_steps, 2, 100000);
+  o.stall_cfl = s.get_double("stall_cfl", o.stall_cfl, 0.0, 1e20);
   s.finish();
   return o;
 }
@@ -161,6 +162,7 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
   int since_jacobian = 0;
   double best = 1e300;
   int since_best = 0;
+  const double stall_cfl = opts.stall_cfl > 0.0 ? opts.stall_cfl : 1e4 * opts.cfl_start;
   bool refresh_jacobian = true;
   for (int step = 1; step <= opts.max_steps; ++step) {
     res.residual = rn.l2;
@@ -293,7 +295,7 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
     if (rn.l2 < best) {
       best = rn.l2;
       since_best = 0;
-    } else if (cfl >= 1e4 * opts.cfl_start && ++since_best >= opts.stall_steps) {  // Newton regime only
+    } else if (cfl >= stall_cfl && ++since_best >= opts.stall_steps) {  // Newton regime only
       const double target = std::max(res.residual0 * std::pow(10.0, -opts.drop_orders), opts.target_residual);
       res.message = fmt::format("stalled at CFL {:.3g}: no new residual minimum in {} steps (residual {:.3e}, best {:.3e}, "
                                 "target {:.3e}); {}",

@@ -34,7 +34,8 @@ struct SteadyOptions {
   double max_change = 0.5;       ///< largest relative density/pressure change per step
   int max_retries = 6;           ///< CFL cuts (x 0.1) after a failed step before giving up
   int jacobian_interval = 3;     ///< operator first_order only: steps between Jacobian updates
-  int stall_steps = 15;          ///< at CFL >= 1e4 cfl_start: stop after this many steps without a new minimum
+  int stall_steps = 15;          ///< at CFL >= stall_cfl: stop after this many steps without a new minimum
+  double stall_cfl = 0.0;        ///< stalls count from this CFL on (0: 1e4 cfl_start)
 };
 
 /// Reads [steady]; unknown keys and bad values throw aerohopf::Error naming file:line.
