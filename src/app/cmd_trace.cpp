@@ -95,10 +95,10 @@ struct TraceState {
   double mach = 0.0, value = 0.0, omega = 0.0, step = 0.0;
   double steady_target = 0.0;  ///< the first point's final steady residual: the warm solves' target
   /// Where the steady flow starts: 0, the secant through the last two flows; 1, the last flow; 2,
-  /// the free stream. It only moves down: to 1 once a secant start stalls (AGARD coarse beyond
-  /// M 1: the extrapolated moving shock starts a 2-cycle of the residual), to 2 after two
-  /// consecutive stalled starts from the last flow (beyond M 1.05 they stall at 4 of 5 points,
-  /// and one converged start saves 2 s where a stalled one costs 7 s).
+  /// the free stream. It only moves down: to 1 once a secant start stalls (AGARD coarse at M 1.01:
+  /// the residual cycles between two values near 1e-2, where the last flow converges), to 2 after
+  /// two consecutive stalled starts from the last flow (beyond M 1.05 they stall at 4 of 5
+  /// points, and one converged start saves 2 s where a stalled one costs 7 s).
   int flow_start = 0;
   int warm_stalls = 0;  ///< consecutive stalled starts from the last flow
   std::vector<double> wf, P1, P2, q;
