@@ -24,6 +24,7 @@
 #include "hopf_case.hpp"
 #include "mach_dynamics.hpp"
 #include "plot.hpp"
+#include "trace_rules.hpp"
 
 namespace aerohopf::app {
 
@@ -94,13 +95,7 @@ double speed_ratio_at(const TraceCase& t, const HopfCase& hc, double mach) {
 struct TraceState {
   double mach = 0.0, value = 0.0, omega = 0.0, step = 0.0;
   double steady_target = 0.0;  ///< the first point's final steady residual: the warm solves' target
-  /// Where the steady flow starts: 0, the secant through the last two flows; 1, the last flow; 2,
-  /// the free stream. It only moves down: to 1 once a secant start stalls (AGARD coarse at M 1.01:
-  /// the residual cycles between two values near 1e-2, where the last flow converges), to 2 after
-  /// two consecutive stalled starts from the last flow (beyond M 1.05 they stall at 4 of 5
-  /// points, and one converged start saves 2 s where a stalled one costs 7 s).
-  int flow_start = 0;
-  int warm_stalls = 0;  ///< consecutive stalled starts from the last flow
+  detail::FlowStart flow_start;  ///< where the next steady flow starts (trace_rules.hpp)
   std::vector<double> wf, P1, P2, q;
   // The point before (for the secant predictor; prev_mach = 0 before the second point).
   double prev_mach = 0.0, prev_value = 0.0, prev_omega = 0.0;
@@ -224,8 +219,8 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
     // The flow starts from the secant through the last two flows (the error O(dM^2), not O(dM)),
     // or from the last flow where that is not physical (a shock that moved a cell).
     std::vector<double> wf = s.wf;
-    int first = std::max(s.flow_start, 1);
-    if (s.flow_start == 0 && !s.prev_wf.empty()) {
+    int first = std::max(s.flow_start.level, 1);
+    if (s.flow_start.level == 0 && !s.prev_wf.empty()) {
       std::vector<double> x = extrapolate(s.wf, s.prev_wf);
       if (flow::physical_state(x)) {
         wf = std::move(x);
@@ -253,15 +248,15 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
       if (start == 1 && first == 0) wf = s.wf;
       try {
         w0 = steady_equilibrium(*sys, wf, warm);
-        if (start == 1) s.warm_stalls = 0;
+        s.flow_start.converged(start);
       } catch (const Error& e) {  // e.g. a shock that moves too far at once
-        if (start == 0) s.flow_start = 1;
-        if (start == 1 && ++s.warm_stalls >= 2) s.flow_start = 2;
+        s.flow_start.stalled(start);
         spdlog::warn("trace: the steady flow at M {:.4f} from the {} (CFL {:g}) failed ({}); again from the {}{}", mach,
                      start == 0 ? "secant through the last two flows" : "last point's flow", warm.cfl_start, e.what(),
                      start == 0 ? "last point's flow" : "free stream",
-                     start == 0 ? ", and without the secant from here on"
-                                : s.flow_start == 2 ? ", as all later points will be (two stalls in a row)" : "");
+                     start == 0                  ? ", and without the secant from here on"
+                     : s.flow_start.level == 2 ? ", as all later points will be (two stalls in a row)"
+                                                 : "");
       }
     }
     const coupling::AeroelasticDynamics dyn(*sys, model.hc.dynamics);
@@ -368,8 +363,8 @@ void checkpoint(const std::string& out, const nlohmann::json& rows, nlohmann::js
 /// The natural trace's checkpoint: the point's state (flow, mode, the point before).
 void checkpoint(const std::string& out, const TraceState& s, const nlohmann::json& rows) {
   checkpoint(out, rows,
-             {{"mach", s.mach}, {"steady_target", s.steady_target}, {"flow_start", s.flow_start},
-              {"warm_stalls", s.warm_stalls}},
+             {{"mach", s.mach}, {"steady_target", s.steady_target}, {"flow_start", s.flow_start.level},
+              {"warm_stalls", s.flow_start.warm_stalls}},
              [&](std::ostream& o) { write_state(o, s); });
 }
 
@@ -386,8 +381,8 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
     rows = j.at("rows");
     s = read_state(out + "/checkpoint/" + j.at("state").get<std::string>(), sys->n_flow(), sys->size());
     s.steady_target = j.value("steady_target", 0.0);
-    s.flow_start = j.value("flow_start", 0);
-    s.warm_stalls = j.value("warm_stalls", 0);
+    s.flow_start.level = j.value("flow_start", 0);
+    s.flow_start.warm_stalls = j.value("warm_stalls", 0);
     spdlog::info("trace: resuming after {} points (M = {:.4f}) from {}", rows.size(), s.mach, ck);
   } else {
     stability::HopfResult h;
@@ -412,18 +407,11 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
     std::string why;
     bool ok = solve_point(model, t, sopts, mach, next, h, p, why);
     s.flow_start = next.flow_start;  // a stalled start is not tried again, whatever the point did
-    s.warm_stalls = next.warm_stalls;
-    // Natural steps cannot follow a fold in Mach: past one, Newton lands on another branch. The
-    // test is also against the secant prediction, which follows a steep but smooth boundary (AGARD
-    // beyond M 1: mu +38 % from M 1.01 to 1.04, 27 % above the secant's value).
+    // Natural steps cannot follow a fold in Mach: past one, Newton lands on another branch.
     const double a = secant_factor(s, mach);
     const double mu_pred = s.value + a * (s.value - s.prev_value), om_pred = s.omega + a * (s.omega - s.prev_omega);
-    // A jump departs from both the last point and the prediction (the secant overshoots at a
-    // sharp minimum: AGARD's dip at M 0.98).
-    const auto jumped = [&](double x, double last, double pred) {
-      return std::abs(x - last) > t.max_change * std::abs(last) && std::abs(x - pred) > t.max_change * std::abs(pred);
-    };
-    if (ok && (jumped(h.mu, s.value, mu_pred) || jumped(h.omega, s.omega, om_pred))) {
+    if (ok && (detail::is_jump(h.mu, s.value, mu_pred, t.max_change) ||
+               detail::is_jump(h.omega, s.omega, om_pred, t.max_change))) {
       why = fmt::format("the point jumped ({} {:.6g} -> {:.6g}, predicted {:.6g}; omega {:.6g} -> {:.6g}, predicted "
                         "{:.6g}; trace.max_change = {}): another branch, or a fold in Mach",
                         model.hc.sweep_speed ? "U/U_ref" : "mu", s.value, h.mu, mu_pred, s.omega, h.omega, om_pred,
