@@ -18,7 +18,8 @@ inline bool is_jump(double x, double last, double predicted, double max_change) 
 /// last flow; 2, the free stream. It only moves down: to 1 once a secant start stalls (AGARD
 /// coarse at M 1.01: the residual cycles between two values near 1e-2, where the last flow
 /// converges), to 2 after two consecutive stalled starts from the last flow (beyond M 1.05 they
-/// stall at 4 of 5 points, and a converged one saves 2 s where a stalled one costs 7 s).
+/// stalled at every point tried, 8 of 8 in two traces, and a converged one saves 2 s where a
+/// stalled one costs 7 s).
 struct FlowStart {
   int level = 0;
   int warm_stalls = 0;  ///< consecutive stalled starts from the last flow
