@@ -107,6 +107,7 @@ struct TraceState {
 double secant_factor(const TraceState& s, double mach) {
   return s.prev_mach != 0.0 ? (mach - s.mach) / (s.mach - s.prev_mach) : 0.0;
 }
+double secant(double x, double x_prev, double a) { return x + a * (x - x_prev); }
 
 const char* kColumns[] = {"mach", "mu", "rho_inf", "U_inf", "fsi", "freq_ratio", "omega", "k", "speed_ratio",
                           "mass_ratio", "newton_steps", "linear_iterations", "step", "wall_s"};
@@ -267,8 +268,8 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
     g.P1 = extrapolate(s.P1, s.prev_P1);
     g.P2 = extrapolate(s.P2, s.prev_P2);
     g.q = s.q;
-    g.mu = s.value + a * (s.value - s.prev_value);
-    g.omega = s.omega + a * (s.omega - s.prev_omega);
+    g.mu = secant(s.value, s.prev_value, a);
+    g.omega = secant(s.omega, s.prev_omega, a);
     Stopwatch hopf_clock;
     stability::HopfOptions ho = hopf_options(model.hc, dyn, w0, p, k);
     if (t.newton_forcing > 0.0) {
@@ -409,7 +410,7 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
     s.flow_start = next.flow_start;  // a stalled start is not tried again, whatever the point did
     // Natural steps cannot follow a fold in Mach: past one, Newton lands on another branch.
     const double a = secant_factor(s, mach);
-    const double mu_pred = s.value + a * (s.value - s.prev_value), om_pred = s.omega + a * (s.omega - s.prev_omega);
+    const double mu_pred = secant(s.value, s.prev_value, a), om_pred = secant(s.omega, s.prev_omega, a);
     if (ok && (detail::is_jump(h.mu, s.value, mu_pred, t.max_change) ||
                detail::is_jump(h.omega, s.omega, om_pred, t.max_change))) {
       why = fmt::format("the point jumped ({} {:.6g} -> {:.6g}, predicted {:.6g}; omega {:.6g} -> {:.6g}, predicted "

@@ -19,24 +19,16 @@ class FlowShiftedIlu {
   using Complex = std::complex<double>;
 
  public:
-  /// From the first-order Jacobian in double or float (the factors are float either way).
-  template <class T>
-  FlowShiftedIlu(const linalg::BlockSparseMatrix<kNv, T>& A, Complex sigma) : complex_(sigma.imag() != 0.0) {
+  /// From the first-order Jacobian in double or float (the factors are float either way); a
+  /// float Jacobian passed as an rvalue is factored in its own storage, which it gives up (no
+  /// copy of the Jacobian at any time).
+  template <class M>
+  FlowShiftedIlu(M&& A, Complex sigma) : complex_(sigma.imag() != 0.0) {
     if (!complex_) {
-      real_.factor_shifted(A, static_cast<float>(sigma.real()));
+      real_.factor_shifted(std::forward<M>(A), static_cast<float>(sigma.real()));
       return;
     }
-    complex_ilu_.factor(A, sigma);
-  }
-  /// The same in A's own storage, which A gives up (no copy of the Jacobian at any time).
-  FlowShiftedIlu(linalg::BlockSparseMatrix<kNv, float>&& A, Complex sigma) : complex_(sigma.imag() != 0.0) {
-    if (!complex_) {
-      for (int r = 0; r < A.block_rows(); ++r)
-        A.block_at(A.diagonal_index(r)).diagonal().array() -= static_cast<float>(sigma.real());
-      real_.factor(std::move(A));
-      return;
-    }
-    complex_ilu_.factor(std::move(A), sigma);
+    complex_ilu_.factor(std::forward<M>(A), sigma);
   }
 
   void solve(const double* r_re, const double* r_im, double* z_re, double* z_im) const {

@@ -145,12 +145,18 @@ void BlockIlu0<B, T>::solve(const V* r, V* z) const {
 }
 
 template <int B>
-template <class U>
-void ShiftedBlockDilu<B>::factor(const BlockSparseMatrix<B, U>& a, std::complex<double> sigma) {
+template <class M>
+void ShiftedBlockDilu<B>::copy_pattern(const M& a) {
   row_ptr_ = a.row_ptr();
   col_idx_ = a.col_idx();
   diag_.resize(a.block_rows());
   for (int r = 0; r < a.block_rows(); ++r) diag_[r] = a.diagonal_index(r);
+}
+
+template <int B>
+template <class U>
+void ShiftedBlockDilu<B>::factor(const BlockSparseMatrix<B, U>& a, std::complex<double> sigma) {
+  copy_pattern(a);
   blocks_.resize(a.nnz_blocks());
   for (int idx = 0; idx < a.nnz_blocks(); ++idx) blocks_[idx] = a.block_at(idx).template cast<float>();
   factor_in_storage(sigma);
@@ -158,10 +164,7 @@ void ShiftedBlockDilu<B>::factor(const BlockSparseMatrix<B, U>& a, std::complex<
 
 template <int B>
 void ShiftedBlockDilu<B>::factor(Matrix&& a, std::complex<double> sigma) {
-  row_ptr_ = a.row_ptr();
-  col_idx_ = a.col_idx();
-  diag_.resize(a.block_rows());
-  for (int r = 0; r < a.block_rows(); ++r) diag_[r] = a.diagonal_index(r);
+  copy_pattern(a);
   blocks_ = a.take_storage();
   factor_in_storage(sigma);
 }

@@ -6,6 +6,7 @@
 // ample for a preconditioner, while solve() reads and writes double vectors. T = complex<float>
 // factors a complex-shifted matrix A - sigma I (factor_shifted) for complex<double> vectors.
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "aerohopf/linalg/block_sparse.hpp"
@@ -45,6 +46,11 @@ class BlockIlu0 {
   }
   /// The same, factorising in a's own storage, which a gives up (half the memory of a copy).
   void factor(Matrix&& a);
+  /// L U ~= A - shift I in a's own storage, which a gives up.
+  void factor_shifted(Matrix&& a, T shift) {
+    for (int r = 0; r < a.block_rows(); ++r) a.block_at(a.diagonal_index(r)).diagonal().array() -= shift;
+    factor(std::move(a));
+  }
   /// Frees the factors.
   void release() {
     typename Matrix::BlockStorage().swap(lu_);  // frees the capacity, unlike clear()
@@ -101,6 +107,8 @@ class ShiftedBlockDilu {
   int block_rows() const { return static_cast<int>(diag_.size()); }
 
  private:
+  template <class M>
+  void copy_pattern(const M& a);
   // blocks_ holds the matrix values on entry
   void factor_in_storage(std::complex<double> sigma);
   std::vector<int> row_ptr_, col_idx_, diag_;  // A's pattern; diag_[i]: row i's diagonal slot
