@@ -4,6 +4,8 @@
 // const) constraint. The preconditioner borders the HopfOperator one by the column dR_A/dp_b.
 // At a fold in lambda, mu does not move the critical eigenvalue, so the HopfOperator with mu as
 // unknown is singular there; the roles of mu and lambda swap when the branch moves more in mu.
+// The sequenced corrector solves the equilibrium first at each step, then takes a Newton step on
+// the reduced extended system about it with the parameter columns' total derivatives.
 #include "aerohopf/stability/hopf_continuation.hpp"
 
 #include <Eigen/Core>
@@ -14,6 +16,8 @@
 #include <complex>
 
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/stability/steady_state.hpp"
+#include "aerohopf/sundials/krylov.hpp"
 #include "hopf_operator.hpp"
 
 namespace aerohopf::stability {
@@ -136,6 +140,25 @@ class Extended {
   void precondition(const double* r, double* z);
   /// M^{-1} dR_A/dp_border at the setup point: u moves by -zc per unit p_border along the branch.
   const std::vector<double>& border_solution() const { return zc_; }
+  /// Adds c to the border column dR_A/dp_border (before setup): the sequenced corrector's change
+  /// of the eigenvector rows through the equilibrium, (A P)_w dw/dp_border.
+  void add_to_border_column(std::vector<double> c) {
+    extra_ = std::move(c);
+    col_x_.clear();
+  }
+  /// Adds c (the eigenvector rows, 2 n) to the Hopf operator's own parameter column (its mu slot).
+  void add_to_op_column(const std::vector<double>& c) {
+    const std::size_t n = (n_ - 2) / 2;
+    op_.add_to_mu_column(std::vector<double>(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(n)),
+                         std::vector<double>(c.begin() + static_cast<std::ptrdiff_t>(n),
+                                             c.begin() + static_cast<std::ptrdiff_t>(2 * n)));
+  }
+  /// d1 + i d2 = (A P)_w dw at x (the reduced form's w0): see HopfOperator::state_derivative.
+  void state_derivative(const double* x, const double* dw, double* d1, double* d2) {
+    op_.set_param(roles_.k_border, x[n_]);
+    op_.state_derivative(x, dw, d1, d2);
+  }
+  const Roles& roles() const { return roles_; }
 
  private:
   static std::vector<double> with_params(std::vector<double> p, const Point& pt, const ContinuationOptions& o) {
@@ -156,7 +179,7 @@ class Extended {
   detail::HopfOperator op_;
   Roles roles_;
   std::size_t n_;
-  std::vector<double> a_, xref_, col_, col_x_, zc_, t_, f_;
+  std::vector<double> a_, xref_, col_, col_x_, zc_, t_, f_, extra_;
   double denom_ = 0.0;
 };
 
@@ -170,6 +193,7 @@ void Extended::border_column(const double* x) {
   op_.residual(x, f_.data());
   op_.set_param(roles_.k_border, pb);
   for (std::size_t i = 0; i < n_; ++i) col_[i] = (t_[i] - f_[i]) / (2.0 * h);
+  for (std::size_t i = 0; i < extra_.size(); ++i) col_[i] += extra_[i];
   col_x_.assign(x, x + n_ + 1);
 }
 
@@ -279,6 +303,141 @@ Outcome correct(const DynamicalSystem& sys, const std::vector<double>& p, const 
   return out;
 }
 
+bool default_equilibrium(const DynamicalSystem& sys, std::vector<double>& w, const std::vector<double>& p,
+                         std::string& why) {
+  SteadyStateResult r = solve_steady_state(sys, w, p);
+  if (!r.converged) {
+    why = r.message;
+    return false;
+  }
+  w = std::move(r.w);
+  return true;
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double x : v) m = std::max(m, std::abs(x));
+  return m;
+}
+
+// dw/dp_k = -A^{-1} R_{p_k} at the equilibrium w (GMRES, right-preconditioned by the system's
+// solver for A when it has one); empty when R_{p_k} is below `floor` (R does not depend on p_k).
+std::vector<double> equilibrium_tangent(const DynamicalSystem& sys, const std::vector<double>& w,
+                                        const std::vector<double>& p, std::size_t k, double floor, ShiftedSolver* a0,
+                                        double tol, long& iterations) {
+  const std::size_t n = w.size();
+  std::vector<double> b(n), z(n, 0.0);
+  sys.param_derivative(w.data(), p, k, b.data());
+  if (!(max_abs(b) > floor)) return {};
+  for (double& v : b) v = -v;
+  sun::Context ctx;
+  sun::KrylovOptions ko;
+  ko.rel_tol = tol;
+  sun::KrylovSolver gmres(ctx, static_cast<sun::index>(n), ko);
+  std::vector<double> zero(n, 0.0), scratch(n);
+  const sun::KrylovSolver::Apply apply = [&](const double* x, double* y) { sys.jacobian_times(w.data(), p, x, y); };
+  sun::KrylovSolver::Apply pre;
+  if (a0 != nullptr) pre = [&](const double* r, double* y) { a0->solve(r, zero.data(), y, scratch.data()); };
+  const sun::KrylovResult res = gmres.solve(apply, pre, b.data(), z.data());
+  iterations += res.iterations;
+  if (!res.converged) fail("the equilibrium's tangent in {}: {}", sys.param_name(k), res.message);
+  return z;
+}
+
+// The sequenced corrector from pt: at each step the equilibrium at (lambda, mu) first, then one
+// Newton step on the reduced extended system about it. The columns of the two parameters are
+// their total derivatives along the equilibrium, dR_A/dp + (A P)_w dw/dp, in the product and in
+// the preconditioner. Never throws for a failed solve.
+Outcome correct_sequenced(const DynamicalSystem& sys, const std::vector<double>& p0, const ContinuationOptions& o,
+                          Point pt, const std::vector<double>& q, Roles r, const Coords& weight) {
+  Outcome out;
+  const NewtonOptions& no = o.hopf.newton;
+  const std::size_t n = sys.size();
+  std::vector<double> x_ref;
+  long steps = 0, krylov = 0;
+  try {
+    for (int it = 0;; ++it) {
+      std::vector<double> p = p0;
+      p[o.k_lambda] = pt.lambda;
+      p[o.k_mu] = pt.mu;
+      std::string why;
+      if (!(o.equilibrium ? o.equilibrium(pt.w, p, why) : default_equilibrium(sys, pt.w, p, why))) {
+        out.why = fmt::format("sequenced corrector, step {}: the equilibrium at lambda = {:.6g}, mu = {:.6g} failed: {}",
+                              it + 1, pt.lambda, pt.mu, why);
+        return out;
+      }
+      Extended ex(sys, p0, pt, q, o, r);
+      std::vector<double> x = ex.pack(pt, q);
+      const std::size_t nx = x.size();
+      if (x_ref.empty()) x_ref = x;
+      ex.set_constraint(weight, x_ref);
+      std::vector<double> f(nx);
+      ex.residual(x.data(), f.data());
+      const std::vector<double>& fs = extended_newton(no, nx - 1).f_scale;
+      double norm = 0.0;
+      for (std::size_t i = 0; i < nx; ++i) norm = std::max(norm, std::abs(f[i]) * (fs.size() == nx ? fs[i] : 1.0));
+      if (!std::isfinite(norm)) fail("sequenced corrector, step {}: the Hopf residual is not finite", it + 1);
+      if (norm <= no.ftol) {
+        out.pt = ex.unpack(x);
+        out.pt.newton_steps = steps;
+        out.pt.linear_iterations = krylov;
+        out.why = verify(sys, p0, o, out.pt);
+        out.ok = out.why.empty();
+        return out;
+      }
+      if (it >= no.max_iters) {
+        out.why = fmt::format("sequenced corrector: no convergence in {} steps (scaled Hopf residual {:.2e} > ftol {:.1e})",
+                              it, norm, no.ftol);
+        return out;
+      }
+      // The equilibrium's tangents in the two parameters, and what they do to the eigenvector rows.
+      std::vector<double> rb(n), ro(n);
+      sys.param_derivative(pt.w.data(), p, r.k_border, rb.data());
+      sys.param_derivative(pt.w.data(), p, r.k_op, ro.data());
+      const double floor = 1e-12 * std::max({1.0, max_abs(rb), max_abs(ro)});
+      std::unique_ptr<ShiftedSolver> a0 = sys.shifted_solver(pt.w.data(), p, 0.0, o.hopf.preconditioner_level);
+      const std::vector<double> z_b = equilibrium_tangent(sys, pt.w, p, r.k_border, floor, a0.get(), o.tangent_tol, krylov);
+      const std::vector<double> z_op = equilibrium_tangent(sys, pt.w, p, r.k_op, floor, a0.get(), o.tangent_tol, krylov);
+      a0.reset();
+      const auto rows = [&](const std::vector<double>& z) {
+        std::vector<double> c;
+        if (z.empty()) return c;
+        c.assign(nx, 0.0);
+        ex.state_derivative(x.data(), z.data(), c.data(), c.data() + n);
+        return c;
+      };
+      ex.add_to_border_column(rows(z_b));
+      if (!z_op.empty()) ex.add_to_op_column(rows(z_op));
+      ex.setup(x.data());
+      sun::Context ctx;
+      sun::KrylovOptions ko;
+      ko.restart = no.krylov_dim;
+      ko.max_iters = no.krylov_dim * (no.max_restarts + 1);
+      ko.rel_tol = no.forcing == NewtonOptions::Forcing::Constant ? no.eta : 1e-4;
+      sun::KrylovSolver gmres(ctx, static_cast<sun::index>(nx), ko);
+      const sun::KrylovSolver::Apply apply = [&](const double* v, double* jv) { ex.jacobian_times(x.data(), v, jv); };
+      const sun::KrylovSolver::Apply pre = [&](const double* rr, double* z) { ex.precondition(rr, z); };
+      std::vector<double> dx(nx, 0.0);
+      for (double& v : f) v = -v;
+      const sun::KrylovResult res = gmres.solve(apply, pre, f.data(), dx.data());
+      krylov += res.iterations;
+      ++steps;
+      if (!res.converged && !(res.final_residual < 0.5 * res.initial_residual))
+        fail("sequenced corrector, step {}: GMRES made no progress ({})", it + 1, res.message);
+      for (std::size_t i = 0; i < nx; ++i) x[i] += dx[i];
+      Point next = ex.unpack(x);  // its w is the equilibrium; moved along the tangents below
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!z_op.empty()) next.w[i] += z_op[i] * dx[nx - 3];
+        if (!z_b.empty()) next.w[i] += z_b[i] * dx[nx - 1];
+      }
+      pt = std::move(next);
+    }
+  } catch (const Error& e) {
+    out.why = e.what();
+  }
+  return out;
+}
+
 Coords automatic_scales(const Point& pt, const ContinuationOptions& o) {
   const Coords c = coords(pt);
   const double m = std::max({std::abs(c[0]), std::abs(c[1]), std::abs(c[2])});
@@ -297,6 +456,7 @@ class Tracer {
   Tracer(const DynamicalSystem& sys, std::vector<double> p, const ContinuationOptions& o, const BranchCallback& cb,
          std::vector<Point> previous)
       : sys_(sys), p_(std::move(p)), o_(o), cb_(cb), s_(automatic_scales(previous.front(), o)) {
+    if (o_.method == ContinuationMethod::Sequenced) o_.hopf.form = HopfForm::Reduced;  // about each equilibrium
     br_.points = std::move(previous);
     const auto& pts = br_.points;
     const double l0 = pts.front().lambda;
@@ -312,6 +472,8 @@ class Tracer {
   Outcome natural_step(double ds);
   Outcome first_arclength_step(double ds);
   Outcome arclength_step(double ds);
+  /// The corrector from pred with the constraint weight^T (x - x_pred) = 0.
+  Outcome corrector(const Point& pred, const std::vector<double>& q, Roles r, const Coords& weight);
   Point tangent_predictor(const std::vector<double>& q, double dl);
   Point land(const Point& last, const Point& next, Roles roles);
   bool crosses_end(const Point& last, const Point& next) const {
@@ -328,13 +490,21 @@ class Tracer {
 
   const DynamicalSystem& sys_;
   std::vector<double> p_;
-  const ContinuationOptions& o_;
+  ContinuationOptions o_;
   const BranchCallback& cb_;
   Coords s_;
   int dir_ = 1;
   Roles step_roles_{0, 0, false};  // of the last successful arclength corrector
   HopfBranch br_;
 };
+
+Outcome Tracer::corrector(const Point& pred, const std::vector<double>& q, Roles r, const Coords& weight) {
+  if (o_.method == ContinuationMethod::Sequenced) return correct_sequenced(sys_, p_, o_, pred, q, r, weight);
+  Extended ex(sys_, p_, pred, q, o_, r);
+  const std::vector<double> x = ex.pack(pred, q);
+  ex.set_constraint(weight, x);
+  return correct(sys_, p_, o_, ex, x);
+}
 
 Outcome Tracer::attempt(double ds) {
   if (o_.method == ContinuationMethod::Natural) return natural_step(ds);
@@ -400,10 +570,7 @@ Outcome Tracer::first_arclength_step(double ds) {
     const double dl = clip_dlambda(dir_ * ds * s_[0]);
     const Point pred = tangent_predictor(q, dl);
     step_roles_ = roles(false);
-    Extended ex(sys_, p_, pred, q, o_, step_roles_);
-    const std::vector<double> x = ex.pack(pred, q);
-    ex.set_constraint({1.0 / s_[0], 0.0, 0.0}, x);
-    return correct(sys_, p_, o_, ex, x);
+    return corrector(pred, q, step_roles_, {1.0 / s_[0], 0.0, 0.0});
   } catch (const Error& e) {
     return Outcome{false, {}, e.what()};
   }
@@ -428,10 +595,7 @@ Outcome Tracer::arclength_step(double ds) {
   const Point pred = lerp(prev, last, 1.0 + ds / norm, q);
   try {
     step_roles_ = roles(std::abs(tau[1]) > std::abs(tau[0]));  // mu moves more: lambda is the Hopf unknown
-    Extended ex(sys_, p_, pred, q, o_, step_roles_);
-    const std::vector<double> x = ex.pack(pred, q);
-    ex.set_constraint({tau[0] / s_[0], tau[1] / s_[1], tau[2] / s_[2]}, x);
-    Outcome out = correct(sys_, p_, o_, ex, x);
+    Outcome out = corrector(pred, q, step_roles_, {tau[0] / s_[0], tau[1] / s_[1], tau[2] / s_[2]});
     if (!out.ok) return out;
     const Coords c2 = coords(out.pt);
     double along = 0.0, len = 0.0;
@@ -459,10 +623,7 @@ Point Tracer::land(const Point& last, const Point& next, Roles r) {
   try {
     const std::vector<double> q = fresh_q(last);
     const Point guess = lerp(last, next, (o_.lambda_end - last.lambda) / (next.lambda - last.lambda), q);
-    Extended ex(sys_, p_, guess, q, o_, r);
-    const std::vector<double> x = ex.pack(guess, q);
-    ex.set_constraint({1.0 / s_[0], 0.0, 0.0}, x);
-    Outcome out = correct(sys_, p_, o_, ex, x);
+    Outcome out = corrector(guess, q, r, {1.0 / s_[0], 0.0, 0.0});
     if (!out.ok) return next;
     out.pt.lambda = o_.lambda_end;  // equal to round-off; make the end point exact
     out.pt.newton_steps += next.newton_steps;
@@ -482,7 +643,7 @@ bool Tracer::accept(Point pt, double ds, int cuts, double wall_s) {
     dir_ = d;
   }
   br_.completed = crosses_end(last, pt);
-  if (br_.completed && o_.method == ContinuationMethod::PseudoArclength) pt = land(last, pt, step_roles_);
+  if (br_.completed && o_.method != ContinuationMethod::Natural) pt = land(last, pt, step_roles_);
   const double steps = static_cast<double>(std::max(pt.newton_steps, 1L));
   pt.ds = ds;
   pt.ds_next = std::clamp(ds * std::clamp(o_.target_newton_steps / steps, 0.5, 2.0), o_.ds_min, o_.ds_max);

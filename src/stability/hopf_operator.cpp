@@ -104,6 +104,10 @@ void HopfOperator::linearise(const double* u) {
     ap1_mu_[i] = (ap1_mu_[i] - zr_[i]) / (2.0 * h);
     ap2_mu_[i] = (ap2_mu_[i] - zi_[i]) / (2.0 * h);
   }
+  for (std::size_t i = 0; i < extra1_.size(); ++i) {
+    ap1_mu_[i] += extra1_[i];
+    ap2_mu_[i] += extra2_[i];
+  }
   if (full_) sys_.param_derivative(s.w, p_, k_, r_mu_.data());
   lin_hash_ = hash;
   lin_valid_ = true;

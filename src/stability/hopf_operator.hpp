@@ -40,6 +40,16 @@ class HopfOperator {
   /// shifted solvers are exact and the setup point is the current iterate. The reduced form
   /// allows z == r.
   void precondition(const double* r, double* z);
+  /// d1 + i d2 = (A P)_w dw at u: the eigenvector rows' change as w moves by dw (central
+  /// differences of A P), e.g. along an equilibrium that moves with a parameter.
+  void state_derivative(const double* u, const double* dw, double* d1, double* d2) { d_ap_dw(state(u), dw, d1, d2); }
+  /// Adds d1 + i d2 to the mu column (A P)_mu of the product and the preconditioner from the next
+  /// linearisation on: e.g. (A P)_w dw/dmu, the change through an equilibrium that moves with mu.
+  void add_to_mu_column(std::vector<double> d1, std::vector<double> d2) {
+    extra1_ = std::move(d1);
+    extra2_ = std::move(d2);
+    lin_valid_ = false;
+  }
 
  private:
   using Complex = std::complex<double>;
@@ -63,6 +73,7 @@ class HopfOperator {
   // real and imaginary parts, two scratch) plus q and w0 unless borrowed; the full form 9 more.
   std::uint64_t lin_hash_ = 0;  ///< fingerprint of the u linearised at (not a copy of it)
   std::vector<double> ap1_mu_, ap2_mu_, r_mu_, t1_, t2_;
+  std::vector<double> extra1_, extra2_;  ///< added to ap1_mu_, ap2_mu_ (add_to_mu_column)
   bool lin_valid_ = false;
   // preconditioner, frozen at the setup point
   std::unique_ptr<ShiftedSolver> m_, a0_;

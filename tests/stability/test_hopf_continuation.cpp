@@ -111,8 +111,11 @@ TEST_P(BrusselatorBranch, FollowsTheClosedFormCurveFromAEquals1To3) {
   ASSERT_TRUE(start.converged) << start.message;
   const HopfBranch br = trace_hopf_branch(sys, {1.0, start.mu}, start, brusselator_options(GetParam()));
   const Errors e = brusselator_errors(sys, br);
-  const bool natural = GetParam() == ContinuationMethod::Natural;
-  report(natural ? "Brusselator, natural" : "Brusselator, pseudo-arclength", br, e.mu, e.omega);
+  const ContinuationMethod m = GetParam();
+  report(m == ContinuationMethod::Natural     ? "Brusselator, natural"
+         : m == ContinuationMethod::Sequenced ? "Brusselator, sequenced pseudo-arclength"
+                                              : "Brusselator, pseudo-arclength",
+         br, e.mu, e.omega);
   ASSERT_TRUE(br.completed) << br.message;
   EXPECT_GE(br.points.size(), 10u);
   EXPECT_EQ(br.points.back().lambda, 3.0);
@@ -129,7 +132,37 @@ TEST_P(BrusselatorBranch, FollowsTheClosedFormCurveFromAEquals1To3) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, BrusselatorBranch,
-                         ::testing::Values(ContinuationMethod::PseudoArclength, ContinuationMethod::Natural));
+                         ::testing::Values(ContinuationMethod::PseudoArclength, ContinuationMethod::Sequenced,
+                                           ContinuationMethod::Natural));
+
+// The sequenced corrector converges as Newton does: its parameter columns are the total
+// derivatives along the equilibrium (which moves with both A and B here), so from the same
+// predictor it needs no more steps than the fully coupled corrector, and lands on the same curve.
+TEST(BrusselatorBranchSequenced, NeedsNoMoreNewtonStepsThanTheCoupledCorrector) {
+  const Brusselator sys(BrusselatorConfig{});
+  const HopfResult start = brusselator_start(sys, 1.0);
+  ASSERT_TRUE(start.converged) << start.message;
+  ContinuationOptions o = brusselator_options(ContinuationMethod::Sequenced);
+  o.target_newton_steps = 1000;  // no step adaptation: the same points by both correctors
+  o.ds_max = o.ds0;
+  o.lambda_end = 1.4;
+  const HopfBranch seq = trace_hopf_branch(sys, {1.0, start.mu}, start, o);
+  o.method = ContinuationMethod::PseudoArclength;
+  const HopfBranch cpl = trace_hopf_branch(sys, {1.0, start.mu}, start, o);
+  ASSERT_TRUE(seq.completed) << seq.message;
+  ASSERT_TRUE(cpl.completed) << cpl.message;
+  ASSERT_EQ(seq.points.size(), cpl.points.size());
+  long n_seq = 0, n_cpl = 0;
+  for (std::size_t i = 1; i < seq.points.size(); ++i) {
+    EXPECT_NEAR(seq.points[i].lambda, cpl.points[i].lambda, 1e-9) << i;
+    EXPECT_NEAR(seq.points[i].mu, cpl.points[i].mu, 1e-9) << i;
+    n_seq += seq.points[i].newton_steps;
+    n_cpl += cpl.points[i].newton_steps;
+  }
+  std::cout << "[sequenced vs coupled] " << seq.points.size() << " points, Newton steps " << n_seq << " vs " << n_cpl
+            << "\n";
+  EXPECT_LE(n_seq, n_cpl);
+}
 
 // The 1D reaction-diffusion Brusselator (20 interior points, 40 states): the Hopf point of mode 1
 // in B, B* = 1 + A^2 - (d1 + d2) l_1, traced in A with the moving equilibrium, Krylov on 84 unknowns.
@@ -237,6 +270,17 @@ TEST_P(CircleBranch, PseudoArclengthFollowsTheFoldInLambda) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Forms, CircleBranch, ::testing::Values(HopfForm::Reduced, HopfForm::Full));
+
+TEST(CircleBranchSequenced, FollowsTheFoldInLambda) {
+  const CircleNormalForm sys;
+  const HopfResult start = circle_start(sys, HopfForm::Reduced, 0.6);
+  ASSERT_TRUE(start.converged) << start.message;
+  ContinuationOptions o = circle_options(HopfForm::Full);  // ignored: sequenced is reduced about each equilibrium
+  o.method = ContinuationMethod::Sequenced;
+  const HopfBranch br = trace_hopf_branch(sys, {start.mu, 0.6}, start, o);
+  report("circle, sequenced", br, circle_error(br), 0.0);
+  expect_rounds_the_fold(br);
+}
 
 TEST(CircleBranchNatural, StopsAtTheFoldWithAClearMessage) {
   const CircleNormalForm sys;

@@ -14,8 +14,18 @@ namespace aerohopf::stability {
 
 enum class ContinuationMethod {
   PseudoArclength,  ///< Keller's arclength constraint in the scaled (lambda, mu, omega); passes folds in lambda
-  Natural           ///< step lambda, solve_hopf from the previous point; stops at a fold in lambda
+  /// The same constraint and predictor, with a sequenced corrector: at each Newton step the
+  /// equilibrium is solved first (ContinuationOptions::equilibrium) at the current (lambda, mu),
+  /// then the reduced Hopf rows and the constraint take one Newton step about it, their
+  /// parameter columns the total derivatives along the equilibrium (dw/dp = -A^{-1} R_p by GMRES).
+  /// hopf.form is ignored (the reduced form about each equilibrium).
+  Sequenced,
+  Natural  ///< step lambda, solve_hopf from the previous point; stops at a fold in lambda
 };
+
+/// Solves R(w, p) = 0 for w from the guess in w (overwritten); false with the reason in why when it
+/// fails. For ContinuationMethod::Sequenced; empty: solve_steady_state with its defaults.
+using EquilibriumSolver = std::function<bool(std::vector<double>& w, const std::vector<double>& p, std::string& why)>;
 
 /// One converged Hopf point of the branch. P = P1 + i P2 is normalised by the q of its corrector
 /// (the previous point's, see ContinuationOptions): q^T P1 = 0, q^T P2 = 1.
@@ -53,6 +63,9 @@ struct ContinuationOptions {
   /// direction (in the scaled (lambda, mu, omega)) jumped, e.g. to another branch; it is rejected.
   double max_turn_deg = 30.0;
   HopfOptions hopf;  ///< form, Newton tolerances, preconditioner level, min_omega, equilibrium_tol
+  /// Sequenced: the equilibrium solver, and the GMRES tolerance of its tangents dw/dp.
+  EquilibriumSolver equilibrium;
+  double tangent_tol = 1e-6;
 };
 
 struct HopfBranch {
