@@ -36,7 +36,8 @@ struct TraceCase {
   double mach_start = 0.9, mach_end = 0.98, step = 0.02, min_step = 0.0025, max_step = 0.05;
   int target_newton_steps = 6, max_points = 100;
   double max_change = 0.1;  ///< relative change of the Hopf parameter or frequency per step above which a point is a jump
-  bool arclength = false;   ///< pseudo-arclength on the full Hopf system in (M, mu); else natural steps in M
+  bool arclength = false;   ///< pseudo-arclength in (M, mu); else natural steps in M
+  bool sequenced = false;   ///< arclength with the sequenced corrector (equilibrium, then Hopf); else fully coupled
   double warm_cfl = 1000.0;  ///< steady.cfl_start for a steady flow started from the previous point's
   /// The later points' Hopf Newton: linear solves to this constant relative tolerance (0:
   /// Eisenstat-Walker, whose first tolerance of 0.5 wastes a step on the predictor's O(0.1) residual).
@@ -62,7 +63,9 @@ TraceCase read_trace_case(const CaseFile& cf) {
   t.target_newton_steps = s.get_int("target_newton_steps", t.target_newton_steps, 1, 50);
   t.max_points = s.get_int("max_points", t.max_points, 1, 100000);
   t.max_change = s.get_double("max_change", t.max_change, 1e-6, 10.0);
-  t.arclength = s.get_choice("method", "natural", {"natural", "arclength"}) == "arclength";
+  const std::string method = s.get_choice("method", "natural", {"natural", "arclength", "sequenced"});
+  t.arclength = method != "natural";
+  t.sequenced = method == "sequenced";
   t.warm_cfl = s.get_double("warm_cfl_start", t.warm_cfl, 1e-3, 1e12);
   t.newton_forcing = s.get_double("newton_forcing", t.newton_forcing, 0.0, 0.5);
   t.sos_mach = s.get_doubles("speed_of_sound_mach", {});
@@ -473,8 +476,10 @@ stability::HopfBranchPoint read_branch_point(std::istream& in, std::size_t n, co
   return pt;
 }
 
-/// Pseudo-arclength in (M, Hopf parameter) on the full Hopf system [w, P1, P2, mu, omega] with
-/// the equilibrium at each Mach solved with it (the fully coupled variant): follows folds in M.
+/// Pseudo-arclength in (M, Hopf parameter): follows folds in M. Fully coupled: the full Hopf
+/// system [w, P1, P2, mu, omega] with the equilibrium at each Mach solved with it. Sequenced: at
+/// each corrector step the equilibrium by the flow's steady solver (at incidence the static
+/// aeroelastic one) at the current (M, mu), then a Newton step on the reduced Hopf rows about it.
 /// The checkpoint keeps the last two points (the secant) and the arclength scales, so --resume
 /// continues as the uninterrupted trace would. Returns why the trace stopped.
 std::string trace_arclength(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts,
@@ -497,9 +502,11 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
   std::vector<stability::HopfBranchPoint> previous;
   std::vector<double> p{model.mu_fixed, speed_ratio_at(t, hc, t.mach_start), t.mach_start};
   stability::HopfResult start;
+  double steady_target = 0.0;  // the first point's steady residual: the sequenced equilibria's target
   if (resume && std::ifstream(ck).good()) {
     const nlohmann::json j = nlohmann::json::parse(std::ifstream(ck));
     rows = j.at("rows");
+    steady_target = j.value("steady_target", 0.0);
     for (int c = 0; c < 3; ++c) o.scale[c] = j.at("scale").at(c).get<double>();
     const std::string path = out + "/checkpoint/" + j.at("state").get<std::string>();
     std::ifstream in(path, std::ios::binary);
@@ -509,6 +516,7 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
   } else {
     std::vector<double> p2;
     TraceState s = first_point(model, t, sopts, out, start, p2);
+    steady_target = s.steady_target;
     if (!hc.full_form) start.w = model.system(t.mach_start)->rest_state(&s.wf);  // the full form has its own
     p[0] = p2[0];
     p[1] = p2[1];
@@ -523,6 +531,46 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
     o.hopf = hopf_options(hc, d0, w0, md.inner_params({p[0], p[1], m0}), k);
     o.hopf.form = stability::HopfForm::Full;
     o.hopf.k_mu = k;
+  }
+  if (t.sequenced) {
+    o.method = stability::ContinuationMethod::Sequenced;
+    o.equilibrium = [&](std::vector<double>& w, const std::vector<double>& pp, int step, std::string& why) {
+      const coupling::AeroelasticDynamics& dyn = md.at(pp[2]);
+      flow::SteadyOptions warm = sopts;  // as the natural trace's warm starts (solve_point)
+      warm.cfl_start = std::max(sopts.cfl_start, t.warm_cfl);
+      warm.target_residual = steady_target;
+      warm.stall_steps = std::min(sopts.stall_steps, 5);
+      if (sopts.stall_cfl == 0.0) warm.stall_cfl = 100.0 * warm.cfl_start;
+      // After the first step the guess is the last equilibrium moved along its tangent by a Newton
+      // correction: no first-order start-up, which would undo most of that accuracy.
+      // And a tenth of the first point's residual: a flow moved along its tangent often starts just
+      // below that residual, and kept as it is, it would leave the corrector's last Mach change
+      // unresolved (2.5e-8 in U/U_ref against a fresh Hopf point on the Isogai slab).
+      if (step > 0) {
+        warm.startup_order = 2;
+        warm.target_residual = 0.1 * steady_target;
+      }
+      try {
+        if (hc.full_form) {
+          w = static_equilibrium(dyn, w, md.inner_params(pp), k, warm);
+          return true;
+        }
+        std::vector<double> wf(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(dyn.system().n_flow()));
+        try {
+          w = steady_equilibrium(dyn.system(), wf, warm);
+        } catch (const Error& e) {
+          if (step > 0) throw;
+          spdlog::warn("trace: the steady flow at M {:.4f} from the predicted flow failed ({}); again from the free "
+                       "stream", pp[2], e.what());
+          wf.clear();
+          w = steady_equilibrium(dyn.system(), wf, sopts);
+        }
+        return true;
+      } catch (const Error& e) {
+        why = e.what();
+        return false;
+      }
+    };
   }
   std::vector<stability::HopfBranchPoint> last;  // the checkpoint's secant
   const auto on_point = [&](const stability::HopfBranchPoint& pt) {
@@ -544,7 +592,10 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
     last.push_back(pt);
     if (last.size() > 2) last.erase(last.begin());
     checkpoint(out, rows,
-               {{"mach", pt.lambda}, {"points", last.size()}, {"scale", {o.scale[0], o.scale[1], o.scale[2]}}},
+               {{"mach", pt.lambda},
+                {"points", last.size()},
+                {"scale", {o.scale[0], o.scale[1], o.scale[2]}},
+                {"steady_target", steady_target}},
                [&](std::ostream& os) {
                  for (const auto& q : last) write_branch_point(os, q);
                });
@@ -586,7 +637,7 @@ void run_trace(const TraceArgs& a) {
   if (hc.full_form && !t.arclength)
     fail("{}: trace.method = \"natural\" re-solves the rigid steady flow at each Mach number, which is not the "
          "equilibrium of this case (hopf.form = full: the wing at incidence deflects under its lift); use "
-         "trace.method = \"arclength\"",
+         "trace.method = \"arclength\" (or \"sequenced\")",
          cf.section("trace").where("method"));
 
   nlohmann::json rows = nlohmann::json::array();

@@ -320,16 +320,16 @@ double max_abs(const std::vector<double>& v) {
   return m;
 }
 
-// dw/dp_k = -A^{-1} R_{p_k} at the equilibrium w (GMRES, right-preconditioned by the system's
-// solver for A when it has one); empty when R_{p_k} is below `floor` (R does not depend on p_k).
+// dw/dp = -A^{-1} r_p at the equilibrium w, r_p = dR/dp there (GMRES, right-preconditioned by the
+// system's solver for A when it has one; z holds the initial guess unless empty, e.g. the last
+// corrector step's tangent); empty when max |r_p| <= floor (R does not depend on p).
 std::vector<double> equilibrium_tangent(const DynamicalSystem& sys, const std::vector<double>& w,
-                                        const std::vector<double>& p, std::size_t k, double floor, ShiftedSolver* a0,
-                                        double tol, long& iterations) {
+                                        const std::vector<double>& p, std::vector<double> r_p, double floor,
+                                        ShiftedSolver* a0, double tol, long& iterations, std::vector<double> z) {
+  if (!(max_abs(r_p) > floor)) return {};
   const std::size_t n = w.size();
-  std::vector<double> b(n), z(n, 0.0);
-  sys.param_derivative(w.data(), p, k, b.data());
-  if (!(max_abs(b) > floor)) return {};
-  for (double& v : b) v = -v;
+  if (z.size() != n) z.assign(n, 0.0);
+  for (double& v : r_p) v = -v;
   sun::Context ctx;
   sun::KrylovOptions ko;
   ko.rel_tol = tol;
@@ -338,47 +338,72 @@ std::vector<double> equilibrium_tangent(const DynamicalSystem& sys, const std::v
   const sun::KrylovSolver::Apply apply = [&](const double* x, double* y) { sys.jacobian_times(w.data(), p, x, y); };
   sun::KrylovSolver::Apply pre;
   if (a0 != nullptr) pre = [&](const double* r, double* y) { a0->solve(r, zero.data(), y, scratch.data()); };
-  const sun::KrylovResult res = gmres.solve(apply, pre, b.data(), z.data());
+  const sun::KrylovResult res = gmres.solve(apply, pre, r_p.data(), z.data());
   iterations += res.iterations;
-  if (!res.converged) fail("the equilibrium's tangent in {}: {}", sys.param_name(k), res.message);
+  if (!res.converged) fail("the equilibrium's tangent: {}", res.message);
   return z;
 }
 
 // The sequenced corrector from pt: at each step the equilibrium at (lambda, mu) first, then one
 // Newton step on the reduced extended system about it. The columns of the two parameters are
 // their total derivatives along the equilibrium, dR_A/dp + (A P)_w dw/dp, in the product and in
-// the preconditioner. Never throws for a failed solve.
+// the preconditioner. A step that does not reduce the scaled residual is halved (up to 3 times:
+// near a shock's formation (A P)_w switches with the flux's sonic points, and full steps cycle).
+// Never throws for a failed solve.
 Outcome correct_sequenced(const DynamicalSystem& sys, const std::vector<double>& p0, const ContinuationOptions& o,
                           Point pt, const std::vector<double>& q, Roles r, const Coords& weight) {
   Outcome out;
   const NewtonOptions& no = o.hopf.newton;
   const std::size_t n = sys.size();
-  std::vector<double> x_ref;
+  std::vector<double> x_ref, z_b, z_op;
   long steps = 0, krylov = 0;
+  struct Iterate {
+    Point pt;  // its w the equilibrium at its (lambda, mu) once evaluated
+    std::unique_ptr<Extended> ex;
+    std::vector<double> x, f;
+    double norm = 0.0;
+  };
+  const auto params = [&](const Point& c) {
+    std::vector<double> p = p0;
+    p[o.k_lambda] = c.lambda;
+    p[o.k_mu] = c.mu;
+    return p;
+  };
+  // The equilibrium at c's parameters from c.w, and the extended residual about it.
+  const auto evaluate = [&](Iterate& c, int step) {
+    std::string why;
+    if (!(o.equilibrium ? o.equilibrium(c.pt.w, params(c.pt), step, why)
+                        : default_equilibrium(sys, c.pt.w, params(c.pt), why))) {
+      out.why = fmt::format("sequenced corrector, step {}: the equilibrium at lambda = {:.6g}, mu = {:.6g} failed: {}",
+                            step + 1, c.pt.lambda, c.pt.mu, why);
+      return false;
+    }
+    c.ex = std::make_unique<Extended>(sys, p0, c.pt, q, o, r);
+    c.x = c.ex->pack(c.pt, q);
+    const std::size_t nx = c.x.size();
+    if (x_ref.empty()) x_ref = c.x;
+    c.ex->set_constraint(weight, x_ref);
+    c.f.assign(nx, 0.0);
+    c.ex->residual(c.x.data(), c.f.data());
+    const std::vector<double>& fs = extended_newton(no, nx - 1).f_scale;
+    c.norm = 0.0;
+    for (std::size_t i = 0; i < nx; ++i) c.norm = std::max(c.norm, std::abs(c.f[i]) * (fs.size() == nx ? fs[i] : 1.0));
+    if (!std::isfinite(c.norm)) {
+      out.why = fmt::format("sequenced corrector, step {}: the Hopf residual is not finite at lambda = {:.6g}, mu = {:.6g}",
+                            step + 1, c.pt.lambda, c.pt.mu);
+      return false;
+    }
+    return true;
+  };
   try {
+    Iterate cur;
+    cur.pt = std::move(pt);
+    if (!evaluate(cur, 0)) return out;
     for (int it = 0;; ++it) {
-      std::vector<double> p = p0;
-      p[o.k_lambda] = pt.lambda;
-      p[o.k_mu] = pt.mu;
-      std::string why;
-      if (!(o.equilibrium ? o.equilibrium(pt.w, p, why) : default_equilibrium(sys, pt.w, p, why))) {
-        out.why = fmt::format("sequenced corrector, step {}: the equilibrium at lambda = {:.6g}, mu = {:.6g} failed: {}",
-                              it + 1, pt.lambda, pt.mu, why);
-        return out;
-      }
-      Extended ex(sys, p0, pt, q, o, r);
-      std::vector<double> x = ex.pack(pt, q);
-      const std::size_t nx = x.size();
-      if (x_ref.empty()) x_ref = x;
-      ex.set_constraint(weight, x_ref);
-      std::vector<double> f(nx);
-      ex.residual(x.data(), f.data());
-      const std::vector<double>& fs = extended_newton(no, nx - 1).f_scale;
-      double norm = 0.0;
-      for (std::size_t i = 0; i < nx; ++i) norm = std::max(norm, std::abs(f[i]) * (fs.size() == nx ? fs[i] : 1.0));
-      if (!std::isfinite(norm)) fail("sequenced corrector, step {}: the Hopf residual is not finite", it + 1);
-      if (norm <= no.ftol) {
-        out.pt = ex.unpack(x);
+      Extended& ex = *cur.ex;
+      const std::size_t nx = cur.x.size();
+      if (cur.norm <= no.ftol) {
+        out.pt = ex.unpack(cur.x);
         out.pt.newton_steps = steps;
         out.pt.linear_iterations = krylov;
         out.why = verify(sys, p0, o, out.pt);
@@ -387,50 +412,75 @@ Outcome correct_sequenced(const DynamicalSystem& sys, const std::vector<double>&
       }
       if (it >= no.max_iters) {
         out.why = fmt::format("sequenced corrector: no convergence in {} steps (scaled Hopf residual {:.2e} > ftol {:.1e})",
-                              it, norm, no.ftol);
+                              it, cur.norm, no.ftol);
         return out;
       }
       // The equilibrium's tangents in the two parameters, and what they do to the eigenvector rows.
+      const std::vector<double> p = params(cur.pt);
+      const std::vector<double>& w = cur.pt.w;
       std::vector<double> rb(n), ro(n);
-      sys.param_derivative(pt.w.data(), p, r.k_border, rb.data());
-      sys.param_derivative(pt.w.data(), p, r.k_op, ro.data());
-      const double floor = 1e-12 * std::max({1.0, max_abs(rb), max_abs(ro)});
-      std::unique_ptr<ShiftedSolver> a0 = sys.shifted_solver(pt.w.data(), p, 0.0, o.hopf.preconditioner_level);
-      const std::vector<double> z_b = equilibrium_tangent(sys, pt.w, p, r.k_border, floor, a0.get(), o.tangent_tol, krylov);
-      const std::vector<double> z_op = equilibrium_tangent(sys, pt.w, p, r.k_op, floor, a0.get(), o.tangent_tol, krylov);
+      sys.param_derivative(w.data(), p, r.k_border, rb.data());
+      sys.param_derivative(w.data(), p, r.k_op, ro.data());
+      // A parameter whose R_p moves R by less than the equilibrium's own residual over a unit
+      // relative change (|R_p| (1 + |p|) <= ||R(w)||) has no tangent worth the name: e.g. mu at a
+      // symmetric rest state, where R_mu is the round-off of the generalized forces (1e-11 on AGARD).
+      std::vector<double> r0(n);
+      sys.rhs(w.data(), p, r0.data());
+      const double level = std::max(1e-14 * std::max({1.0, max_abs(rb), max_abs(ro)}), max_abs(r0));
+      const double floor_b = level / (1.0 + std::abs(p[r.k_border])), floor_op = level / (1.0 + std::abs(p[r.k_op]));
+      std::unique_ptr<ShiftedSolver> a0 = sys.shifted_solver(w.data(), p, 0.0, o.hopf.preconditioner_level);
+      z_b = equilibrium_tangent(sys, w, p, std::move(rb), floor_b, a0.get(), o.tangent_tol, krylov, std::move(z_b));
+      z_op = equilibrium_tangent(sys, w, p, std::move(ro), floor_op, a0.get(), o.tangent_tol, krylov, std::move(z_op));
       a0.reset();
       const auto rows = [&](const std::vector<double>& z) {
         std::vector<double> c;
         if (z.empty()) return c;
         c.assign(nx, 0.0);
-        ex.state_derivative(x.data(), z.data(), c.data(), c.data() + n);
+        ex.state_derivative(cur.x.data(), z.data(), c.data(), c.data() + n);
         return c;
       };
       ex.add_to_border_column(rows(z_b));
       if (!z_op.empty()) ex.add_to_op_column(rows(z_op));
-      ex.setup(x.data());
+      ex.setup(cur.x.data());
       sun::Context ctx;
       sun::KrylovOptions ko;
       ko.restart = no.krylov_dim;
       ko.max_iters = no.krylov_dim * (no.max_restarts + 1);
       ko.rel_tol = no.forcing == NewtonOptions::Forcing::Constant ? no.eta : 1e-4;
       sun::KrylovSolver gmres(ctx, static_cast<sun::index>(nx), ko);
-      const sun::KrylovSolver::Apply apply = [&](const double* v, double* jv) { ex.jacobian_times(x.data(), v, jv); };
+      const sun::KrylovSolver::Apply apply = [&](const double* v, double* jv) { ex.jacobian_times(cur.x.data(), v, jv); };
       const sun::KrylovSolver::Apply pre = [&](const double* rr, double* z) { ex.precondition(rr, z); };
-      std::vector<double> dx(nx, 0.0);
-      for (double& v : f) v = -v;
-      const sun::KrylovResult res = gmres.solve(apply, pre, f.data(), dx.data());
+      std::vector<double> dx(nx, 0.0), b(nx);
+      for (std::size_t i = 0; i < nx; ++i) b[i] = -cur.f[i];
+      const sun::KrylovResult res = gmres.solve(apply, pre, b.data(), dx.data());
       krylov += res.iterations;
       ++steps;
       if (!res.converged && !(res.final_residual < 0.5 * res.initial_residual))
         fail("sequenced corrector, step {}: GMRES made no progress ({})", it + 1, res.message);
-      for (std::size_t i = 0; i < nx; ++i) x[i] += dx[i];
-      Point next = ex.unpack(x);  // its w is the equilibrium; moved along the tangents below
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!z_op.empty()) next.w[i] += z_op[i] * dx[nx - 3];
-        if (!z_b.empty()) next.w[i] += z_b[i] * dx[nx - 1];
+      // Backtracking: x + t dx with the equilibrium moved along its tangents, t = 1, 1/2, 1/4, 1/8.
+      double t = 1.0;
+      for (int ls = 0;; ++ls, t *= 0.5) {
+        Iterate trial;
+        std::vector<double> xt = cur.x;
+        for (std::size_t i = 0; i < nx; ++i) xt[i] += t * dx[i];
+        trial.pt = ex.unpack(xt);
+        for (std::size_t i = 0; i < n; ++i) {
+          if (!z_op.empty()) trial.pt.w[i] += t * z_op[i] * dx[nx - 3];
+          if (!z_b.empty()) trial.pt.w[i] += t * z_b[i] * dx[nx - 1];
+        }
+        const bool ok = evaluate(trial, it + 1);
+        if (ok && trial.norm < (1.0 - 1e-4 * t) * cur.norm) {
+          cur = std::move(trial);
+          break;
+        }
+        if (ls == 3) {
+          if (ok)
+            out.why = fmt::format("sequenced corrector, step {}: no step of the line search (down to t = {}) reduced "
+                                  "the scaled Hopf residual {:.2e}",
+                                  it + 1, t, cur.norm);
+          return out;
+        }
       }
-      pt = std::move(next);
     }
   } catch (const Error& e) {
     out.why = e.what();

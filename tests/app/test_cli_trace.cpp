@@ -1,7 +1,8 @@
 // `aerohopf trace` on the AGARD 445.6 case, tiny grid, M 0.90-0.98 in fixed steps of 0.02: the
 // boundary.csv columns, the traced point at M 0.96 against a Hopf point found from scratch there
 // (continuation from M 0.90 against a fresh p-k start: two routes to the same point), and a trace
-// killed (SIGKILL) after its second checkpoint and resumed, which must give the same rows.
+// killed (SIGKILL) after its second checkpoint and resumed, which must give the same rows; and the
+// sequenced arclength trace's point at M 0.94 against the natural steps' one.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -75,6 +76,23 @@ TEST(CliTrace, TinyAgardTraceMatchesAFreshHopfPointAndResumesAfterAKill) {
   EXPECT_NEAR(fsi, j["fsi"].get<double>(), 1e-6 * fsi);
   EXPECT_NEAR(fr, j["freq_ratio"].get<double>(), 1e-6 * fr);
 
+  // The sequenced pseudo-arclength trace (the steady flow, then the reduced Hopf rows, at each
+  // corrector step) lands on M 0.94 from M 0.90: the same point as the natural steps.
+  const std::string s = scratch_dir("cli_trace_sequenced");
+  ASSERT_EQ(run_cli("trace " + kCase + " --set trace.method=sequenced --set trace.mach_end=0.94 --set trace.min_step=0.01"
+                    " --out " + s, &out),
+            0)
+      << out;
+  const auto seq = csv(s + "/boundary.csv");
+  ASSERT_GE(seq.size(), 4u);  // header, M 0.90, at least one point between, M 0.94
+  EXPECT_EQ(std::stod(seq.back()[0]), 0.94);
+  const double fsi_seq = std::stod(seq.back()[4]), fsi_nat = std::stod(rows[3][4]);
+  std::printf("[ trace  ] M 0.94: natural FSI %.10f, sequenced arclength %.10f (%zu points)\n", fsi_nat, fsi_seq,
+              seq.size() - 1);
+  EXPECT_NEAR(std::stod(rows[3][0]), 0.94, 1e-12);
+  EXPECT_NEAR(fsi_seq, fsi_nat, 1e-7 * fsi_nat);
+  EXPECT_NEAR(std::stod(seq.back()[5]), std::stod(rows[3][5]), 1e-7 * std::stod(rows[3][5]));
+
   // Killed after its second checkpoint, then resumed: the same rows (wall times aside).
   const std::string pidfile = b + "/pid";
   const std::string cmd = "(" + std::string(AEROHOPF_BINARY) + " -q trace " + kCase + " --out " + b +
@@ -115,17 +133,22 @@ TEST(CliTrace, BadTraceTableIsAOneLineError) {
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
 }
 
-TEST(CliTrace, IsogaiArclengthPointsAreHopfPointsOfTheReducedForm) {
-  // The pseudo-arclength trace (the full Hopf system with the equilibrium solved with it) on the
-  // Isogai 33 x 17 slab from M 0.6, against `hopf` (the reduced form on a freshly solved steady
-  // flow, from its own p-k start) at the Mach number of the trace's last point: two routes to one
-  // point. With a finite-difference A_fs the arclength correctors could not reach 1e-10.
+class CliTraceIsogai : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CliTraceIsogai, ArclengthPointsAreHopfPointsOfTheReducedForm) {
+  // The pseudo-arclength trace on the Isogai 33 x 17 slab from M 0.6, fully coupled (the full Hopf
+  // system with the equilibrium solved with it) or sequenced (the steady solver's equilibrium,
+  // then the reduced Hopf rows, at each corrector step), against `hopf` (the reduced form on a
+  // freshly solved steady flow, from its own p-k start) at the Mach number of the trace's last
+  // point: two routes to one point. With a finite-difference A_fs the coupled correctors could
+  // not reach 1e-10.
   const std::string isogai = source_path("examples/isogai/isogai.toml") +
                              " --set grid.n_around=33 --set grid.n_normal=17";
-  const std::string dir = scratch_dir("cli_trace_isogai_arclength");
+  const std::string method = GetParam();
+  const std::string dir = scratch_dir("cli_trace_isogai_" + method);
   std::string out;
-  ASSERT_EQ(run_cli("trace " + isogai + " --out " + dir +
-                        " --set trace.method=arclength --set trace.max_points=4 --set trace.mach_end=0.9",
+  ASSERT_EQ(run_cli("trace " + isogai + " --out " + dir + " --set trace.method=" + method +
+                        " --set trace.max_points=4 --set trace.mach_end=0.9",
                     &out),
             0)  // stopping at max_points before mach_end is not an error
       << out;
@@ -140,13 +163,15 @@ TEST(CliTrace, IsogaiArclengthPointsAreHopfPointsOfTheReducedForm) {
   const double mach = std::stod(last[col("mach")]), r = std::stod(last[col("speed_ratio")]),
                omega = std::stod(last[col("omega")]);
   EXPECT_GT(mach, 0.61);
-  const std::string hdir = scratch_dir("cli_trace_isogai_arclength_hopf");
+  const std::string hdir = scratch_dir("cli_trace_isogai_" + method + "_hopf");
   ASSERT_EQ(run_cli("hopf " + isogai + " --out " + hdir + " --set flow.mach=" + last[col("mach")], &out), 0) << out;
   std::ifstream in(hdir + "/hopf.json");
   const nlohmann::json h = nlohmann::json::parse(in);
-  std::printf("[ arclength ] M %.10g: trace U/U_ref %.10g omega %.10g; hopf %.10g %.10g\n", mach, r, omega,
+  std::printf("[ %s ] M %.10g: trace U/U_ref %.10g omega %.10g; hopf %.10g %.10g\n", method.c_str(), mach, r, omega,
               h["speed_ratio"].get<double>(), h["omega"].get<double>());
   // boundary.csv carries 10 digits; the points agree to the solves' 1e-10.
   EXPECT_NEAR(h["speed_ratio"].get<double>(), r, 1e-8 * r);
   EXPECT_NEAR(h["omega"].get<double>(), omega, 1e-8 * omega);
 }
+
+INSTANTIATE_TEST_SUITE_P(Methods, CliTraceIsogai, ::testing::Values("arclength", "sequenced"));

@@ -24,8 +24,11 @@ enum class ContinuationMethod {
 };
 
 /// Solves R(w, p) = 0 for w from the guess in w (overwritten); false with the reason in why when it
-/// fails. For ContinuationMethod::Sequenced; empty: solve_steady_state with its defaults.
-using EquilibriumSolver = std::function<bool(std::vector<double>& w, const std::vector<double>& p, std::string& why)>;
+/// fails. step: the corrector step (0: w is the branch predictor's; later: the last equilibrium
+/// moved along its tangent, usually much closer). For ContinuationMethod::Sequenced; empty:
+/// solve_steady_state with its defaults.
+using EquilibriumSolver =
+    std::function<bool(std::vector<double>& w, const std::vector<double>& p, int step, std::string& why)>;
 
 /// One converged Hopf point of the branch. P = P1 + i P2 is normalised by the q of its corrector
 /// (the previous point's, see ContinuationOptions): q^T P1 = 0, q^T P2 = 1.
@@ -65,7 +68,7 @@ struct ContinuationOptions {
   HopfOptions hopf;  ///< form, Newton tolerances, preconditioner level, min_omega, equilibrium_tol
   /// Sequenced: the equilibrium solver, and the GMRES tolerance of its tangents dw/dp.
   EquilibriumSolver equilibrium;
-  double tangent_tol = 1e-6;
+  double tangent_tol = 1e-4;  ///< a Newton matrix column: 1e-4 costs a digit per step at most
 };
 
 struct HopfBranch {
