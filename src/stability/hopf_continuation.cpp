@@ -158,7 +158,6 @@ class Extended {
     op_.set_param(roles_.k_border, x[n_]);
     op_.state_derivative(x, dw, d1, d2);
   }
-  const Roles& roles() const { return roles_; }
 
  private:
   static std::vector<double> with_params(std::vector<double> p, const Point& pt, const ContinuationOptions& o) {
@@ -333,6 +332,7 @@ std::vector<double> equilibrium_tangent(const DynamicalSystem& sys, const std::v
   sun::Context ctx;
   sun::KrylovOptions ko;
   ko.rel_tol = tol;
+  ko.max_iters = 120;  // beyond that, the difference of equilibria below is cheaper
   sun::KrylovSolver gmres(ctx, static_cast<sun::index>(n), ko);
   std::vector<double> zero(n, 0.0), scratch(n);
   const sun::KrylovSolver::Apply apply = [&](const double* x, double* y) { sys.jacobian_times(w.data(), p, x, y); };
@@ -342,6 +342,24 @@ std::vector<double> equilibrium_tangent(const DynamicalSystem& sys, const std::v
   iterations += res.iterations;
   if (!res.converged) fail("the equilibrium's tangent: {}", res.message);
   return z;
+}
+
+// dw/dp_k by a forward difference of equilibria, (w(p + h e_k) - w(p)) / h with h = 1e-4 |p_k|,
+// the second from w + h z (z: a previous tangent, or none) as a later corrector step's: for when
+// GMRES on A z = -R_p stalls (its preconditioner for A itself is weak where the steady solver's
+// pseudo-time shift is what makes it work: the 65 x 33 Isogai slab).
+template <class Solve>
+std::vector<double> difference_tangent(const Solve& equilibrium, const std::vector<double>& w, std::vector<double> p,
+                                       std::size_t k, const std::vector<double>& z, int step) {
+  const double h = 1e-4 * (p[k] != 0.0 ? std::abs(p[k]) : 1.0);
+  std::vector<double> wh = w;
+  if (z.size() == w.size())
+    for (std::size_t i = 0; i < w.size(); ++i) wh[i] += h * z[i];
+  p[k] += h;
+  std::string why;
+  if (!equilibrium(wh, p, step, why)) fail("the equilibrium's tangent by differences (at p{} + {:.2e}): {}", k, h, why);
+  for (std::size_t i = 0; i < w.size(); ++i) wh[i] = (wh[i] - w[i]) / h;
+  return wh;
 }
 
 // The sequenced corrector from pt: at each step the equilibrium at (lambda, mu) first, then one
@@ -369,11 +387,14 @@ Outcome correct_sequenced(const DynamicalSystem& sys, const std::vector<double>&
     p[o.k_mu] = c.mu;
     return p;
   };
+  const auto solve = [&](std::vector<double>& w, const std::vector<double>& p, int step, std::string& why) {
+    return o.equilibrium ? o.equilibrium(w, p, step, why) : default_equilibrium(sys, w, p, why);
+  };
+  bool gmres_stalled = false;
   // The equilibrium at c's parameters from c.w, and the extended residual about it.
   const auto evaluate = [&](Iterate& c, int step) {
     std::string why;
-    if (!(o.equilibrium ? o.equilibrium(c.pt.w, params(c.pt), step, why)
-                        : default_equilibrium(sys, c.pt.w, params(c.pt), why))) {
+    if (!solve(c.pt.w, params(c.pt), step, why)) {
       out.why = fmt::format("sequenced corrector, step {}: the equilibrium at lambda = {:.6g}, mu = {:.6g} failed: {}",
                             step + 1, c.pt.lambda, c.pt.mu, why);
       return false;
@@ -429,8 +450,19 @@ Outcome correct_sequenced(const DynamicalSystem& sys, const std::vector<double>&
       const double level = std::max(1e-14 * std::max({1.0, max_abs(rb), max_abs(ro)}), max_abs(r0));
       const double floor_b = level / (1.0 + std::abs(p[r.k_border])), floor_op = level / (1.0 + std::abs(p[r.k_op]));
       std::unique_ptr<ShiftedSolver> a0 = sys.shifted_solver(w.data(), p, 0.0, o.hopf.preconditioner_level);
-      z_b = equilibrium_tangent(sys, w, p, std::move(rb), floor_b, a0.get(), o.tangent_tol, krylov, std::move(z_b));
-      z_op = equilibrium_tangent(sys, w, p, std::move(ro), floor_op, a0.get(), o.tangent_tol, krylov, std::move(z_op));
+      const auto tangent = [&](std::vector<double> rp, double floor, std::size_t k, std::vector<double> z) {
+        if (!(max_abs(rp) > floor)) return std::vector<double>();
+        if (!gmres_stalled) {
+          try {
+            return equilibrium_tangent(sys, w, p, std::move(rp), floor, a0.get(), o.tangent_tol, krylov, z);
+          } catch (const Error&) {
+            gmres_stalled = true;  // and so for the rest of this corrector
+          }
+        }
+        return difference_tangent(solve, w, p, k, z, it + 1);
+      };
+      z_b = tangent(std::move(rb), floor_b, r.k_border, std::move(z_b));
+      z_op = tangent(std::move(ro), floor_op, r.k_op, std::move(z_op));
       a0.reset();
       const auto rows = [&](const std::vector<double>& z) {
         std::vector<double> c;
