@@ -539,6 +539,7 @@ class Tracer {
          std::vector<Point> previous)
       : sys_(sys), p_(std::move(p)), o_(o), cb_(cb), s_(automatic_scales(previous.front(), o)) {
     if (o_.method == ContinuationMethod::Sequenced) o_.hopf.form = HopfForm::Reduced;  // about each equilibrium
+    turn_limit_ = o_.max_turn_deg;
     br_.points = std::move(previous);
     const auto& pts = br_.points;
     const double l0 = pts.front().lambda;
@@ -577,6 +578,7 @@ class Tracer {
   Coords s_;
   int dir_ = 1;
   Roles step_roles_{0, 0, false};  // of the last successful arclength corrector
+  double turn_limit_ = 0.0;        // max_turn_deg, raised for the steps over a corner
   HopfBranch br_;
 };
 
@@ -688,10 +690,10 @@ Outcome Tracer::arclength_step(double ds) {
     }
     len = std::sqrt(len);
     const double turn = len > 0.0 ? std::acos(std::clamp(along / len, -1.0, 1.0)) * 180.0 / pi : 180.0;
-    if (turn > o_.max_turn_deg) {
+    if (turn > turn_limit_) {
       out.ok = false;
-      out.why = fmt::format("the corrector jumped: its secant turned by {:.1f} deg (> max_turn_deg = {:.1f})", turn,
-                            o_.max_turn_deg);
+      out.why = fmt::format("the corrector jumped: its secant turned by {:.1f} deg (> {:.1f}; max_turn_deg = {:.1f})", turn,
+                            turn_limit_, o_.max_turn_deg);
     }
     return out;
   } catch (const Error& e) {
@@ -752,10 +754,29 @@ HopfBranch Tracer::run() {
     }
     const auto t0 = clock::now();
     int cuts = 0;
+    bool stepped_over = false;
     Outcome out = attempt(ds);
     while (!out.ok) {
       ++cuts;
       ++br_.step_cuts;
+      if (ds * 0.5 < o_.ds_min && !stepped_over && o_.method != ContinuationMethod::Natural &&
+          br_.points.size() >= 2) {
+        // A corner of the discrete branch (a shock moving a cell: the Isogai slab at M 0.81 and
+        // 0.83) stalls every corrector that ends near it; a step beyond it may land on the next
+        // smooth piece: 4 and then 16 times the last step, with twice the turn allowed.
+        stepped_over = true;
+        const std::string why = out.why;
+        turn_limit_ = std::min(2.0 * o_.max_turn_deg, 89.0);
+        for (double f : {4.0, 16.0}) {
+          ds = std::min(o_.ds_max, f * std::max(br_.points.back().ds, o_.ds_min));
+          out = attempt(ds);
+          if (out.ok) break;
+        }
+        turn_limit_ = o_.max_turn_deg;
+        if (out.ok) break;
+        out.why = why + fmt::format(" (and the steps over a corner, 4 and 16 times the last: {})", out.why);
+        ds = o_.ds_min;
+      }
       if (ds * 0.5 < o_.ds_min) {
         const Point& last = br_.points.back();
         br_.message = fmt::format(
