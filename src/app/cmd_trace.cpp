@@ -206,6 +206,20 @@ void plot_boundary(const std::string& out, const TraceCase& t) {
                   exp_fr + "\nunset multiplot\n");
 }
 
+/// The steady solver's options for a flow started from a nearby one (the previous point's).
+flow::SteadyOptions warm_steady_options(const flow::SteadyOptions& sopts, const TraceCase& t, double target) {
+  flow::SteadyOptions warm = sopts;  // start at a large CFL
+  warm.cfl_start = std::max(sopts.cfl_start, t.warm_cfl);
+  warm.target_residual = target;  // as accurate as the first point's, not 10 orders below its start
+  // A warm start that stops improving is abandoned early: the free-stream start costs less than
+  // the 15 default stall steps at the largest CFL (AGARD coarse beyond M 1).
+  warm.stall_steps = std::min(sopts.stall_steps, 5);
+  // ... and counted from CFL 1e5, not 1e7: a stalled warm start beyond M 1 cycles at a residual
+  // of ~1e-2 from CFL ~3e5 on (AGARD coarse), and 1e7 took another 9 steps to reach.
+  if (sopts.stall_cfl == 0.0) warm.stall_cfl = 100.0 * warm.cfl_start;
+  return warm;
+}
+
 /// One traced point: the model at `mach`, the steady flow from s.wf, the Hopf solve from s.
 /// Returns false (with the reason) if any stage fails.
 bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts, double mach,
@@ -231,15 +245,7 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
         first = 0;
       }
     }
-    flow::SteadyOptions warm = sopts;  // from the previous point's flow: start at a large CFL
-    warm.cfl_start = std::max(sopts.cfl_start, t.warm_cfl);
-    warm.target_residual = s.steady_target;  // as accurate as the first point's, not 10 orders below its start
-    // A warm start that stops improving is abandoned early: the free-stream start below costs
-    // less than the 15 default stall steps at the largest CFL (AGARD coarse beyond M 1).
-    warm.stall_steps = std::min(sopts.stall_steps, 5);
-    // ... and counted from CFL 1e5, not 1e7: a stalled warm start beyond M 1 cycles at a residual
-    // of ~1e-2 from CFL ~3e5 on (AGARD coarse), and 1e7 took another 9 steps to reach.
-    if (sopts.stall_cfl == 0.0) warm.stall_cfl = 100.0 * warm.cfl_start;
+    const flow::SteadyOptions warm = warm_steady_options(sopts, t, s.steady_target);
     std::vector<double> w0;
     // From the predicted flow; if that fails, from the last flow itself (and no predictor from
     // then on); last, from the free stream.
@@ -536,19 +542,20 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
     o.method = stability::ContinuationMethod::Sequenced;
     o.equilibrium = [&](std::vector<double>& w, const std::vector<double>& pp, int step, std::string& why) {
       const coupling::AeroelasticDynamics& dyn = md.at(pp[2]);
-      flow::SteadyOptions warm = sopts;  // as the natural trace's warm starts (solve_point)
-      warm.cfl_start = std::max(sopts.cfl_start, t.warm_cfl);
-      warm.target_residual = steady_target;
-      warm.stall_steps = std::min(sopts.stall_steps, 5);
-      if (sopts.stall_cfl == 0.0) warm.stall_cfl = 100.0 * warm.cfl_start;
+      flow::SteadyOptions warm = warm_steady_options(sopts, t, steady_target);
       // After the first step the guess is the last equilibrium moved along its tangent by a Newton
       // correction: no first-order start-up, which would undo most of that accuracy.
       // And a tenth of the first point's residual: a flow moved along its tangent often starts just
       // below that residual, and kept as it is, it would leave the corrector's last Mach change
       // unresolved (2.5e-8 in U/U_ref against a fresh Hopf point on the Isogai slab).
+      // Such a solve either converges in a few steps or not at all (AGARD coarse, below): it counts
+      // as stalled after 3 steps without a new minimum from the start, and stops after 20.
       if (step > 0) {
         warm.startup_order = 2;
         warm.target_residual = 0.1 * steady_target;
+        warm.stall_cfl = warm.cfl_start;
+        warm.stall_steps = 3;
+        warm.max_steps = 20;
       }
       try {
         if (hc.full_form) {
@@ -559,7 +566,15 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
         try {
           w = steady_equilibrium(dyn.system(), wf, warm);
         } catch (const Error& e) {
-          if (step > 0) throw;
+          if (step > 0) {
+            // AGARD coarse: from the flow at M, at M + 6e-5, second-order GMRES at CFL 1e3 makes no
+            // progress (drop 0.99 in 120 iterations, every step); the first-order start-up does.
+            spdlog::warn("trace: the steady flow at M {:.6f} from the last one failed ({}); again with the first-order "
+                         "start-up", pp[2], e.what());
+            wf.assign(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(dyn.system().n_flow()));
+            w = steady_equilibrium(dyn.system(), wf, warm_steady_options(sopts, t, 0.1 * steady_target));
+            return true;
+          }
           spdlog::warn("trace: the steady flow at M {:.4f} from the predicted flow failed ({}); again from the free "
                        "stream", pp[2], e.what());
           wf.clear();
