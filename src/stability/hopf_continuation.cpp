@@ -146,7 +146,8 @@ class Extended {
     extra_ = std::move(c);
     col_x_.clear();
   }
-  /// Adds c (the eigenvector rows, 2 n) to the Hopf operator's own parameter column (its mu slot).
+  /// Adds c (the eigenvector rows, 2 n) to the Hopf operator's own parameter column (its mu slot;
+  /// reduced form, as the sequenced corrector's).
   void add_to_op_column(const std::vector<double>& c) {
     const std::size_t n = (n_ - 2) / 2;
     op_.add_to_mu_column(std::vector<double>(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(n)),
@@ -365,8 +366,8 @@ std::vector<double> difference_tangent(const Solve& equilibrium, const std::vect
 // The sequenced corrector from pt: at each step the equilibrium at (lambda, mu) first, then one
 // Newton step on the reduced extended system about it. The columns of the two parameters are
 // their total derivatives along the equilibrium, dR_A/dp + (A P)_w dw/dp, in the product and in
-// the preconditioner. A step that does not reduce the scaled residual is halved (up to 3 times:
-// near a shock's formation (A P)_w switches with the flux's sonic points, and full steps cycle).
+// the preconditioner. A step that does not reduce the scaled residual is halved, up to 3 times (on
+// the Isogai slab, full steps cycled near the corners of the discrete branch as the shock forms).
 // Never throws for a failed solve.
 Outcome correct_sequenced(const DynamicalSystem& sys, const std::vector<double>& p0, const ContinuationOptions& o,
                           Point pt, const std::vector<double>& q, Roles r, const Coords& weight) {
