@@ -175,3 +175,29 @@ TEST_P(CliTraceIsogai, ArclengthPointsAreHopfPointsOfTheReducedForm) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, CliTraceIsogai, ::testing::Values("arclength", "sequenced"));
+
+TEST(CliTrace, IncidenceSequencedAndCoupledArclengthReachTheSamePoint) {
+  // AGARD tiny at 1 deg (the asymmetric case: the static aeroelastic equilibrium moves with mu),
+  // one step from M 0.60 to 0.62 by each arclength variant: fully coupled (the full Hopf system)
+  // and sequenced (the static equilibrium by block Gauss-Seidel, then the reduced Hopf rows, at
+  // each corrector step). Two routes to one point (measured: equal to all 10 digits of the CSV).
+  const std::string c = "trace " + source_path("examples/agard445_incidence/agard445_incidence.toml") +
+                        " --set grid.preset=tiny --set trace.max_points=2 --set trace.method=";
+  std::string out;
+  std::vector<std::vector<std::vector<std::string>>> rows;
+  for (const char* method : {"arclength", "sequenced"}) {
+    const std::string dir = scratch_dir(std::string("cli_trace_incidence_") + method);
+    ASSERT_EQ(run_cli(c + method + " --out " + dir, &out), 0) << out;
+    rows.push_back(csv(dir + "/boundary.csv"));
+    ASSERT_EQ(rows.back().size(), 3u) << out;  // header and 2 points
+  }
+  const auto& a = rows[0][2];
+  const auto& s = rows[1][2];
+  std::printf("[ incidence ] M %s / %s: FSI coupled %s, sequenced %s\n", a[0].c_str(), s[0].c_str(), a[4].c_str(),
+              s[4].c_str());
+  EXPECT_NEAR(std::stod(a[0]), 0.62, 1e-12);  // the first step holds M (no secant yet)
+  EXPECT_NEAR(std::stod(s[0]), 0.62, 1e-12);
+  EXPECT_NEAR(std::stod(s[1]), std::stod(a[1]), 1e-7 * std::stod(a[1]));  // mu
+  EXPECT_NEAR(std::stod(s[4]), std::stod(a[4]), 1e-7 * std::stod(a[4]));  // FSI
+  EXPECT_NEAR(std::stod(s[5]), std::stod(a[5]), 1e-7 * std::stod(a[5]));  // frequency ratio
+}
