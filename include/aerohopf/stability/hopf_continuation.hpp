@@ -17,7 +17,8 @@ enum class ContinuationMethod {
   /// The same constraint and predictor, with a sequenced corrector: at each Newton step the
   /// equilibrium is solved first (ContinuationOptions::equilibrium) at the current (lambda, mu),
   /// then the reduced Hopf rows and the constraint take one Newton step about it, their
-  /// parameter columns the total derivatives along the equilibrium (dw/dp = -A^{-1} R_p by GMRES).
+  /// parameter columns the total derivatives along the equilibrium (dw/dp = -A^{-1} R_p by GMRES,
+  /// or by a difference of two equilibria where GMRES stalls), with a backtracking line search.
   /// hopf.form is ignored (the reduced form about each equilibrium).
   Sequenced,
   Natural  ///< step lambda, solve_hopf from the previous point; stops at a fold in lambda
@@ -84,8 +85,9 @@ using BranchCallback = std::function<bool(const HopfBranchPoint&)>;
 
 /// Traces the Hopf branch from a converged Hopf point `start` at p (mu = start.mu, lambda =
 /// p[k_lambda]); p supplies the other parameters. Never throws for a failed step: ds is halved
-/// and the step retried from the last point; below ds_min the trace stops with the reason in
-/// message. Throws aerohopf::Error for bad input (sizes, k_mu == k_lambda, ds_min > ds0, ...).
+/// and the step retried from the last point; below ds_min the arclength methods first try two
+/// steps over a corner of the branch (4 and 16 times the last step, twice max_turn_deg), then the
+/// trace stops with the reason in message. Throws aerohopf::Error for bad input (sizes, k_mu == k_lambda, ds_min > ds0, ...).
 HopfBranch trace_hopf_branch(const DynamicalSystem& sys, std::vector<double> p, const HopfResult& start,
                              const ContinuationOptions& o, const BranchCallback& on_point = {});
 
