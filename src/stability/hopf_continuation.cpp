@@ -450,11 +450,12 @@ Outcome correct_sequenced(const DynamicalSystem& sys, const std::vector<double>&
       sys.rhs(w.data(), p, r0.data());
       const double level = std::max(1e-14 * std::max({1.0, max_abs(rb), max_abs(ro)}), max_abs(r0));
       const double floor_b = level / (1.0 + std::abs(p[r.k_border])), floor_op = level / (1.0 + std::abs(p[r.k_op]));
-      std::unique_ptr<ShiftedSolver> a0 = sys.shifted_solver(w.data(), p, 0.0, o.hopf.preconditioner_level);
+      std::unique_ptr<ShiftedSolver> a0;  // GMRES's preconditioner, built only if a tangent needs it
       const auto tangent = [&](std::vector<double> rp, double floor, std::size_t k, std::vector<double> z) {
         if (!(max_abs(rp) > floor)) return std::vector<double>();
         if (!gmres_stalled) {
           try {
+            if (!a0) a0 = sys.shifted_solver(w.data(), p, 0.0, o.hopf.preconditioner_level);
             return equilibrium_tangent(sys, w, p, std::move(rp), floor, a0.get(), o.tangent_tol, krylov, z);
           } catch (const Error&) {
             gmres_stalled = true;  // and so for the rest of this corrector
