@@ -39,6 +39,10 @@ struct TraceCase {
   bool arclength = false;   ///< pseudo-arclength in (M, mu); else natural steps in M
   bool sequenced = false;   ///< arclength with the sequenced corrector (equilibrium, then Hopf); else fully coupled
   double warm_cfl = 1000.0;  ///< steady.cfl_start for a steady flow started from the previous point's
+  /// The natural steps' warm steady solves: 2, straight on the second-order residual; 1, through
+  /// the first-order start-up, which moves the flow to the first-order solution and so throws
+  /// most of the predictor's accuracy away (AGARD coarse: 9 steps a point, where 2 takes 5-6).
+  int warm_order = 2;
   /// The later points' Hopf Newton: linear solves to this constant relative tolerance (0:
   /// Eisenstat-Walker, whose first tolerance of 0.5 wastes a step on the predictor's O(0.1) residual).
   double newton_forcing = 1e-2;
@@ -67,6 +71,7 @@ TraceCase read_trace_case(const CaseFile& cf) {
   t.arclength = method != "natural";
   t.sequenced = method == "sequenced";
   t.warm_cfl = s.get_double("warm_cfl_start", t.warm_cfl, 1e-3, 1e12);
+  t.warm_order = s.get_int("warm_startup_order", t.warm_order, 1, 2);
   t.newton_forcing = s.get_double("newton_forcing", t.newton_forcing, 0.0, 0.5);
   t.sos_mach = s.get_doubles("speed_of_sound_mach", {});
   t.sos_m_s = same_length(s, "speed_of_sound_m_s", t.sos_mach.size());
@@ -235,17 +240,34 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
       return y;
     };
     // The flow starts from the secant through the last two flows (the error O(dM^2), not O(dM)),
-    // or from the last flow where that is not physical (a shock that moved a cell).
+    // or from the last flow where that is not physical (a shock that moved a cell). Either is
+    // shifted to this Mach number's free stream exactly (flow::shift_state says why): the secant
+    // alone leaves an O(dM^2) uniform offset, the last flow an O(dM) one.
+    const auto U = [&](double m) {
+      flow::FlowOptions fo = model.fopts;
+      fo.mach = m;
+      return flow::free_stream(fo);
+    };
+    const auto shift = [&](std::vector<double>& w, double a_used) {
+      const flow::Cons<double> u = U(mach), uk = U(s.mach);
+      const flow::Cons<double> ukm = a_used != 0.0 ? U(s.prev_mach) : uk;
+      flow::Cons<double> d;
+      for (int v = 0; v < flow::kNumVars; ++v) d[v] = u[v] - uk[v] - a_used * (uk[v] - ukm[v]);
+      flow::shift_state(w, d);
+    };
     std::vector<double> wf = s.wf;
+    shift(wf, 0.0);
     int first = std::max(s.flow_start.level, 1);
     if (s.flow_start.level == 0 && !s.prev_wf.empty()) {
       std::vector<double> x = extrapolate(s.wf, s.prev_wf);
+      shift(x, a);
       if (flow::physical_state(x)) {
         wf = std::move(x);
         first = 0;
       }
     }
-    const flow::SteadyOptions warm = warm_steady_options(sopts, t, s.steady_target);
+    flow::SteadyOptions warm = warm_steady_options(sopts, t, s.steady_target);
+    warm.startup_order = t.warm_order;
     std::vector<double> w0;
     // From the predicted flow; if that fails, from the last flow itself (and no predictor from
     // then on); last, from the free stream.
@@ -255,7 +277,10 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
         w0 = steady_equilibrium(*sys, wf, sopts);
         break;
       }
-      if (start == 1 && first == 0) wf = s.wf;
+      if (start == 1 && first == 0) {
+        wf = s.wf;
+        shift(wf, 0.0);
+      }
       try {
         w0 = steady_equilibrium(*sys, wf, warm);
         s.flow_start.converged(start);

@@ -89,6 +89,11 @@ bool physical_state(const std::vector<double>& w) {
   return true;
 }
 
+void shift_state(std::vector<double>& w, const Cons<double>& delta) {
+  for (std::size_t c = 0; c + kNumVars <= w.size(); c += kNumVars)
+    for (int v = 0; v < kNumVars; ++v) w[c + v] += delta[v];
+}
+
 namespace {
 
 /// Largest step fraction keeping every cell's density and pressure within max_change of their
@@ -295,7 +300,10 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
     if (rn.l2 < best) {
       best = rn.l2;
       since_best = 0;
-    } else if (cfl >= stall_cfl && ++since_best >= opts.stall_steps) {  // Newton regime only
+    } else if ((cfl >= stall_cfl || st.linear_drop > 0.9) && ++since_best >= opts.stall_steps) {
+      // Counted in the Newton regime, and at any CFL for steps whose GMRES made next to no
+      // progress: such a step leaves w as it was and holds the CFL, so the solve would repeat it
+      // until max_steps (a start with the wrong free stream, see shift_state).
       const double target = std::max(res.residual0 * std::pow(10.0, -opts.drop_orders), opts.target_residual);
       res.message = fmt::format("stalled at CFL {:.3g}: no new residual minimum in {} steps (residual {:.3e}, best {:.3e}, "
                                 "target {:.3e}); {}",

@@ -1,6 +1,6 @@
 // Steady Euler verification: observed order of accuracy of the entropy error on a smooth
 // subsonic flow, convergence to 10 orders with Newton-Krylov, symmetric zero-lift flow past the
-// AGARD 445.6 wing, and the transonic NACA 0012 shock.
+// AGARD 445.6 wing, the transonic NACA 0012 shock, and a restart at a new Mach number.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -140,4 +140,63 @@ TEST(SteadyVerification, TransonicNaca0012HasAMonotoneUpperSurfaceShock) {
   double post_max = -1e9;
   for (std::size_t i = at; i < std::min(upper.size(), at + 4); ++i) post_max = std::max(post_max, upper[i].second);
   EXPECT_LT(post_max - upper[std::min(upper.size() - 1, at + 4)].second, 0.05);
+}
+
+namespace {
+
+/// The first step's GMRES drop and the outcome of a second-order solve at M = 0.56 from the
+/// converged flow at M = 0.50, started at CFL 1e3 (as the trace's warm starts are), shifted to the
+/// new free stream or not.
+struct Restart {
+  SteadyResult res;
+  double first_drop = 0.0;
+};
+
+Restart restart_at_new_mach(EulerSystem& sys, std::vector<double> w, bool shifted, double target) {
+  const Cons<double> old_inf = sys.free_stream();
+  FlowOptions o = sys.options();
+  o.mach = 0.56;
+  sys.set_options(o);
+  if (shifted) {
+    Cons<double> d;
+    for (int v = 0; v < kNumVars; ++v) d[v] = sys.free_stream()[v] - old_inf[v];
+    shift_state(w, d);
+  }
+  SteadyOptions so;
+  so.startup_order = 2;
+  so.cfl_start = 1e3;
+  so.target_residual = target;
+  so.stall_steps = 3;
+  so.max_steps = 40;
+  Restart r;
+  r.res = solve_steady(sys, w, so, {});
+  r.first_drop = r.res.history.empty() ? 1.0 : r.res.history.front().linear_drop;
+  o.mach = 0.50;
+  sys.set_options(o);
+  return r;
+}
+
+}  // namespace
+
+TEST(SteadyVerification, ARestartAtANewMachNumberConvergesOnceShiftedToItsFreeStream) {
+  FlowOptions o;
+  o.mach = 0.50;
+  Solved s = solve(grid::make_agard_wing(grid::agard_preset("tiny")), o);
+  ASSERT_TRUE(s.res.converged) << s.res.message;
+  // The converged flow restarted at M 0.56. Unshifted, the old free stream's uniform offset is
+  // all but in the second-order operator's null space: GMRES makes no progress, and the solve
+  // stops as stalled after stall_steps (3) such steps, not at max_steps (40). Shifted, it
+  // converges as Newton does, two orders a step (the GMRES tolerance).
+  const Restart plain = restart_at_new_mach(*s.sys, s.w, false, s.res.residual);
+  const Restart shifted = restart_at_new_mach(*s.sys, s.w, true, s.res.residual);
+  std::printf("unshifted: first GMRES drop %.3f, %d steps, %s\nshifted: first GMRES drop %.3g, %d steps, %s\n",
+              plain.first_drop, plain.res.steps, plain.res.converged ? "converged" : plain.res.message.c_str(),
+              shifted.first_drop, shifted.res.steps, shifted.res.converged ? "converged" : shifted.res.message.c_str());
+  EXPECT_GT(plain.first_drop, 0.9);
+  EXPECT_FALSE(plain.res.converged);
+  EXPECT_NE(plain.res.message.find("stalled"), std::string::npos) << plain.res.message;
+  EXPECT_LT(plain.res.steps, 20);
+  ASSERT_TRUE(shifted.res.converged) << shifted.res.message;
+  EXPECT_LE(shifted.res.steps, 7);
+  EXPECT_LT(shifted.first_drop, 0.02);
 }

@@ -67,6 +67,16 @@ struct SteadyResult {
 /// True if every cell of the flow state w has positive density and pressure (and no NaN).
 bool physical_state(const std::vector<double>& w);
 
+/// Adds `delta` (a change of free stream, U_new - U_old) to the state of every cell of w.
+/// A flow solved at one Mach number and restarted at another carries the old free stream
+/// everywhere, and that error is a uniform offset: it makes no flux in the interior, so the
+/// residual it leaves sits in the far-field cells, and the second-order operator is nearly
+/// singular on it (a uniform change of state is all but in its null space). From such a start
+/// GMRES with the block ILU makes no progress at all (AGARD coarse, the flow at M 0.50 restarted
+/// at M 0.53: a drop of 0.99 in 120 iterations at every step). Shifted by the change of free
+/// stream, the same start converges in 5 Newton steps from CFL 1e3.
+void shift_state(std::vector<double>& w, const Cons<double>& delta);
+
 /// Solves R(w) = 0 from the state in w (e.g. the free stream), overwriting w. `progress` is
 /// called after every step. A stalled or diverging solve returns converged = false with a
 /// message naming the cell with the largest residual; it never leaves NaN in w.
