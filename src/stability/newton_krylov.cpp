@@ -249,8 +249,16 @@ void summarise(Session& s, const std::vector<double>& u, const NewtonOptions& o,
   // ftol 1e-10).
   const bool at_floor = (r.flag == KIN_LINSOLV_NO_RECOVERY || r.flag == KIN_LINESEARCH_NONCONV) &&
                         r.final_residual <= 0.1 * o.ftol;
-  r.converged = (r.flag >= 0 && r.final_residual <= o.ftol &&
-                 (r.last_step <= o.step_tol || r.final_residual <= 1e-3 * o.ftol)) ||
+  // The next step would be about theta times the last, theta the last step's contraction of the
+  // residual (Deuflhard's estimate); when that is below step_tol, so is the error left. Trusted
+  // only in the Newton regime (theta < 0.1). AGARD coarse trace, M 0.98: 5.8e-9 -> 5.1e-11 with
+  // theta 8.8e-3 at ftol 1e-10; the step that used to follow, to 1.3e-13 with linear solves to
+  // 1e-4, cost a quarter of the point's GMRES iterations and moved nothing at 1e-10.
+  const std::size_t nh = r.residual_history.size();
+  const double theta =
+      nh >= 2 && r.residual_history[nh - 2] > 0.0 ? r.residual_history[nh - 1] / r.residual_history[nh - 2] : 1.0;
+  const bool step_resolved = r.last_step <= o.step_tol || (theta < 0.1 && theta * r.last_step <= o.step_tol);
+  r.converged = (r.flag >= 0 && r.final_residual <= o.ftol && (step_resolved || r.final_residual <= 1e-3 * o.ftol)) ||
                 at_floor;
   if (r.converged) return;
   r.message = fmt::format("{} after {} Newton steps ({} Krylov iterations): residual {:.2e} (asked {:.1e}), last step {:.1e}",

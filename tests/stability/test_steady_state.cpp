@@ -1,11 +1,13 @@
 // solve_steady_state on the 1D Brusselator against the analytic equilibrium x = A, y = B/A:
 // Newton-Krylov with line search from a perturbed state, and with pseudo-transient
-// continuation first from a state far away; KINSOL's counters and history are consistent.
+// continuation first from a state far away; KINSOL's counters and history are consistent; and
+// newton_krylov's stop at ftol on the estimated next step.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>
 
+#include "aerohopf/stability/newton_krylov.hpp"
 #include "aerohopf/stability/steady_state.hpp"
 #include "brusselator.hpp"
 
@@ -98,5 +100,42 @@ TEST(SteadyState, FloatBasisGmresTakesSpgmrsNewtonSteps) {
               0.1 * static_cast<double>(r[0].newton.linear_iterations) + 1.0);
 }
 
+TEST(NewtonKrylov, StopsAtFtolWhenTheEstimatedNextStepIsBelowStepTol) {
+  // F_i(u) = u_i^3 + u_i - c_i, with the root u*_i = 1 + i / n, by inexact Newton (linear solves to
+  // a constant 1e-2, as the trace's Hopf solves): each step contracts the residual ~100-fold, so
+  // the next step is ~1e-2 times the last. Stopped as soon as the residual meets ftol and that
+  // estimate meets step_tol, the error left must still be below step_tol.
+  const int n = 40;
+  std::vector<double> root(n), c(n);
+  for (int i = 0; i < n; ++i) {
+    root[i] = 1.0 + static_cast<double>(i) / n;
+    c[i] = root[i] * root[i] * root[i] + root[i];
+  }
+  NewtonProblem prob;
+  prob.residual = [&](const double* u, double* f) {
+    for (int i = 0; i < n; ++i) f[i] = u[i] * u[i] * u[i] + u[i] - c[i];
+  };
+  prob.jacobian_times = [&](const double* u, const double* v, double* jv) {
+    for (int i = 0; i < n; ++i) jv[i] = (3.0 * u[i] * u[i] + 1.0) * v[i];
+  };
+  NewtonOptions o;
+  o.forcing = NewtonOptions::Forcing::Constant;
+  o.eta = 1e-2;
+  o.stop_at_ftol = true;
+  std::vector<double> u(n, 3.0);
+  aerohopf::sundials::Context ctx;
+  const NewtonResult r = newton_krylov(ctx, u, prob, o);
+  ASSERT_TRUE(r.converged) << r.message;
+  double err = 0.0;
+  for (int i = 0; i < n; ++i) err = std::max(err, std::abs(u[i] - root[i]) / (std::abs(u[i]) + 1.0));
+  std::cout << r.iterations << " Newton steps, last step " << r.last_step << ", error " << err << ", residual "
+            << r.final_residual << "\n";
+  EXPECT_LT(err, o.step_tol);
+  EXPECT_LE(r.final_residual, o.ftol);
+  // The estimate, not the last step itself, ended the solve: the old rule would take another step.
+  EXPECT_GT(r.last_step, o.step_tol);
+}
+
 }  // namespace
 }  // namespace aerohopf::stability
+

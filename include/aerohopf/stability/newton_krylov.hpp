@@ -41,14 +41,16 @@ struct NewtonOptions {
   double eta = 1e-4;
   std::vector<double> u_scale, f_scale;  ///< D_u, D_F; empty: ones
   /// KINSOL stops as soon as ||D_F F||_inf <= ftol; the result is then converged only if that
-  /// last step was also <= step_tol (the caller continues otherwise). Default: KINSOL goes on to
+  /// last step, or the next one as estimated from the last step's contraction of the residual
+  /// (theta < 0.1 times the last), was also <= step_tol (the caller continues otherwise). Default: KINSOL goes on to
   /// 1e-3 ftol, or to a step below step_tol, which near round-off costs a step that gains nothing.
   bool stop_at_ftol = false;
 };
 
 struct NewtonResult {
-  /// Recomputed ||D_F F||_inf <= ftol, and the last step <= step_tol or ||D_F F||_inf <= 1e-3 ftol
-  /// (then the next update, about ||J^{-1} F||, is negligible).
+  /// Recomputed ||D_F F||_inf <= ftol, and the last step <= step_tol (or the next, estimated as
+  /// theta times the last with theta = F_k / F_{k-1} < 0.1) or ||D_F F||_inf <= 1e-3 ftol (then
+  /// the next update, about ||J^{-1} F||, is negligible).
   bool converged = false;
   int flag = 0;           ///< KINSol's return value
   std::string flag_name;  ///< e.g. "KIN_MAXITER_REACHED"
