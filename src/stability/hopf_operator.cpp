@@ -126,14 +126,17 @@ void HopfOperator::d_ap_dw(const State& s, const double* dw, double* d1, double*
   // that: 5e-4 in pitch on the Isogai slab, far outside the range where A is linear in them, and
   // (A P)_w dw was 0.3-1% off (tests/stability/test_hopf_full_cfd.cpp).
   const double h = fd_step * (1.0 + rms(s.w, n_)) / dw_max;
-  std::vector<double> wh(n_), m1(n_), m2(n_);
-  for (std::size_t i = 0; i < n_; ++i) wh[i] = s.w[i] - h * dw[i];
-  sys_.jacobian_times2(wh.data(), p_, s.p1, s.p2, m1.data(), m2.data());
-  for (std::size_t i = 0; i < n_; ++i) wh[i] = s.w[i] + h * dw[i];
-  sys_.jacobian_times2(wh.data(), p_, s.p1, s.p2, d1, d2);
+  // Kept between calls: allocated afresh, the three vectors cost page faults on every call.
+  fd_w_.resize(n_);
+  fd_m1_.resize(n_);
+  fd_m2_.resize(n_);
+  for (std::size_t i = 0; i < n_; ++i) fd_w_[i] = s.w[i] - h * dw[i];
+  sys_.jacobian_times2(fd_w_.data(), p_, s.p1, s.p2, fd_m1_.data(), fd_m2_.data());
+  for (std::size_t i = 0; i < n_; ++i) fd_w_[i] = s.w[i] + h * dw[i];
+  sys_.jacobian_times2(fd_w_.data(), p_, s.p1, s.p2, d1, d2);
   for (std::size_t i = 0; i < n_; ++i) {
-    d1[i] = (d1[i] - m1[i]) / (2.0 * h);
-    d2[i] = (d2[i] - m2[i]) / (2.0 * h);
+    d1[i] = (d1[i] - fd_m1_[i]) / (2.0 * h);
+    d2[i] = (d2[i] - fd_m2_[i]) / (2.0 * h);
   }
 }
 
@@ -166,13 +169,6 @@ void HopfOperator::jacobian_times(const double* u, const double* v, double* jv) 
 void HopfOperator::setup(const double* u) {
   linearise(u);
   const State s = state(u);
-  pre_p_ = p_;
-  if (full_) {  // the frozen point the preconditioner's d_ap_dw is taken at
-    pw_.assign(s.w, s.w + n_);
-    pp1_.assign(s.p1, s.p1 + n_);
-    pp2_.assign(s.p2, s.p2 + n_);
-  }
-  pre_mu_ = s.mu;
   memory_probe("Hopf preconditioner setup");
   m_.reset();  // the old preconditioner goes before the new one is built (peak memory)
   a0_.reset();
@@ -224,20 +220,17 @@ void HopfOperator::precondition(const double* r, double* z) {
   AEROHOPF_CHECK(m_ != nullptr, "Hopf preconditioner used before setup");
   const double* r1 = r + off_p1_;
   const double* r2 = r1 + n_;
-  if (full_) {  // dw0 = A^{-1} r_w, then remove the (AP)_w dw0 coupling from the eigenvector rows
+  if (full_) {
+    // dw0 = A^{-1} r_w. The eigenvector rows' coupling to it, (AP)_w dw0, is left out: it cost a
+    // d_ap_dw (two products at fresh states) per application, as much as the rest of the
+    // preconditioner and the product together, and bought nothing: AGARD at 1 deg incidence, M
+    // 0.60, the same GMRES iterations per Newton step with it and without (coarse: 1 4 16 46 58
+    // 66 and 1 4 16 47 57 66; tiny: 104 and 106 in all), 0.45 s per iteration instead of 0.65 s
+    // on coarse. The mu column keeps it (setup), where it is computed once.
     std::fill(im_.begin(), im_.end(), 0.0);
     a0_->solve(r, im_.data(), z, zi_.data());
-    std::swap(p_, pre_p_);  // d_ap_dw at the frozen setup point
-    d_ap_dw(State{pw_.data(), pp1_.data(), pp2_.data(), pre_mu_, 0.0}, z, t1_.data(), t2_.data());
-    std::swap(p_, pre_p_);
-    for (std::size_t i = 0; i < n_; ++i) {
-      re_[i] = r1[i] - t1_[i];
-      im_[i] = r2[i] - t2_[i];
-    }
-    m_->solve(re_.data(), im_.data(), zr_.data(), zi_.data());
-  } else {
-    m_->solve(r1, r2, zr_.data(), zi_.data());
   }
+  m_->solve(r1, r2, zr_.data(), zi_.data());
   double g3 = -r[off_p1_ + 2 * n_], g4 = -r[off_p1_ + 2 * n_ + 1];
   for (std::size_t i = 0; i < n_; ++i) {
     g3 += q_[i] * zr_[i];

@@ -36,9 +36,10 @@ class HopfOperator {
   void setup(const double* u);
   /// z ~ R_A'^{-1} r by block elimination: the equilibrium rows with A^{-1} (full form), then the
   /// eigenvector rows with M = A - i omega I (real form), bordered by the (mu, omega) columns
-  /// and a 2x2 Schur system for (dmu, domega) from the rows q^T P1, q^T P2. Exact when the
-  /// shifted solvers are exact and the setup point is the current iterate. The reduced form
-  /// allows z == r.
+  /// and a 2x2 Schur system for (dmu, domega) from the rows q^T P1, q^T P2. The reduced form's
+  /// is exact when the shifted solvers are exact and the setup point is the current iterate; the
+  /// full form's leaves out the eigenvector rows' coupling to dw, (AP)_w dw (block triangular
+  /// becomes block diagonal but for the mu column). The reduced form allows z == r.
   void precondition(const double* r, double* z);
   /// d1 + i d2 = (A P)_w dw at u: the eigenvector rows' change as w moves by dw (central
   /// differences of A P), e.g. along an equilibrium that moves with a parameter.
@@ -70,17 +71,18 @@ class HopfOperator {
   bool full_;
   JacobianLevel level_;
   // Memory: the reduced form keeps 8 vectors of n (the two (AP)_mu, the two bordering columns as
-  // real and imaginary parts, two scratch) plus q and w0 unless borrowed; the full form 9 more.
+  // real and imaginary parts, two scratch) plus q and w0 unless borrowed; the full form 6 more, and
+  // 3 for d_ap_dw's scratch once it is used (full form, state_derivative).
   std::uint64_t lin_hash_ = 0;  ///< fingerprint of the u linearised at (not a copy of it)
   std::vector<double> ap1_mu_, ap2_mu_, r_mu_, t1_, t2_;
   std::vector<double> extra1_, extra2_;  ///< added to ap1_mu_, ap2_mu_ (add_to_mu_column)
   bool lin_valid_ = false;
   // preconditioner, frozen at the setup point
   std::unique_ptr<ShiftedSolver> m_, a0_;
-  std::vector<double> dw_mu_, pw_, pp1_, pp2_, pre_p_;
+  std::vector<double> dw_mu_;
   std::vector<double> re_, im_;  ///< full form: the right-hand side of the shifted solve
   std::vector<double> zr_, zi_;  ///< scratch: a shifted solve's result
-  double pre_mu_ = 0.0;
+  std::vector<double> fd_w_, fd_m1_, fd_m2_;  ///< scratch of d_ap_dw (the perturbed state, A P at w - h dw)
   std::vector<double> z_mu_re_, z_mu_im_, z_om_re_, z_om_im_;  ///< the bordering columns M^{-1} b_mu, M^{-1} b_om
   double s_inv_[2][2] = {{0, 0}, {0, 0}};
 };
