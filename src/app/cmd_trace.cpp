@@ -593,7 +593,9 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
         } catch (const Error& e) {
           if (step > 0) {
             // AGARD coarse: from the flow at M, at M + 6e-5, second-order GMRES at CFL 1e3 makes no
-            // progress (drop 0.99 in 120 iterations, every step); the first-order start-up does.
+            // progress (drop 0.99 in 120 iterations, every step); the first-order start-up does. The
+            // cause is the old free stream's uniform offset (flow::shift_state); this hook is not told
+            // the Mach number w was solved at, so it cannot shift w as solve_point does.
             spdlog::warn("trace: the steady flow at M {:.6f} from the last one failed ({}); again with the first-order "
                          "start-up", pp[2], e.what());
             wf.assign(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(dyn.system().n_flow()));
