@@ -175,8 +175,9 @@ std::function<void(const double*, double*)> AeroTransfer::exact_product() const 
 }
 
 Eigen::MatrixXcd AeroTransfer::evaluate(double omega) const {
-  Eigen::MatrixXcd Y;
-  return solve_transfer(omega, opts_, Y);
+  // From the last evaluation's response: AGARD coarse, the refinement's second and third
+  // evaluations then start 1e-4 off instead of at zero.
+  return solve_transfer(omega, opts_, last_Y_);
 }
 
 Eigen::MatrixXcd AeroTransfer::solve_transfer(double omega, const TransferOptions& o, Eigen::MatrixXcd& Y) const {
@@ -208,7 +209,13 @@ Eigen::VectorXcd AeroTransfer::flow_response(double omega, const Eigen::VectorXc
                  Afs_.cols());
   const Eigen::VectorXcd b = Afs_.cast<Complex>() * xs;
   ++solves_;
+  // Column c of last_Y_ answers x_s = [e_c; i omega' e_c]; an eigenvector has x_s = [q; lambda q]
+  // with lambda near i omega, so last_Y_ q is the response up to the frequency's change.
+  const Eigen::Index n = Afs_.cols() / 2;
   Eigen::MatrixXcd Y;
+  const bool warm = last_Y_.cols() == n && last_Y_.rows() == static_cast<Eigen::Index>(sys_.n_flow());
+  if (warm) Y = last_Y_ * xs.head(n);
+  Eigen::MatrixXcd().swap(last_Y_);
   shifted_flow_solve(
       sys_.n_flow(), operator_matrix(), *preconditioner(omega), omega, 1,
       [&](Eigen::Index, double* re, double* im) {
@@ -217,7 +224,7 @@ Eigen::VectorXcd AeroTransfer::flow_response(double omega, const Eigen::VectorXc
           im[i] = b[i].imag();
         }
       },
-      opts_, iterations_, exact_product(), Y, false);
+      opts_, iterations_, exact_product(), Y, warm);
   return -Y.col(0);
 }
 

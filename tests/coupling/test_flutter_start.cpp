@@ -66,8 +66,8 @@ TEST(FlutterStart, TransferInterpolationConvergesToDirectSolves) {
   std::printf("[ H(iw) ] max relative interpolation error: 9 points %.3e, 17 points %.3e\n", e9, e17);
   // At a node the table is the direct value (to the GMRES tolerance).
   EXPECT_LT(relative_error(h17.at(h17.nodes()[5]), h17.evaluate(h17.nodes()[5])), 1e-7);
-  // Chebyshev interpolation of an analytic function converges with the points; measured 9.4e-3
-  // and 2.0e-3 (the flow's weakly damped eigenvalues near the axis slow it). The table only
+  // Chebyshev interpolation of an analytic function converges with the points; measured 8.3e-2
+  // and 3.7e-3 (the flow's weakly damped eigenvalues near the axis slow it). The table only
   // starts the Hopf solve, which removes this error.
   EXPECT_LT(e17, 0.5 * e9);
   EXPECT_LT(e17, 5e-3);
@@ -132,4 +132,40 @@ TEST(FlutterStart, PkCrossingIsTheHopfPointOfTheCoupledSystem) {
   for (int i = 0; i < 4; ++i) xs[i] = {h.P1[nf + i], h.P2[nf + i]};
   for (std::size_t i = 0; i < nf; ++i) xf[static_cast<Eigen::Index>(i)] = {h.P1[i], h.P2[i]};
   EXPECT_LT((H.flow_response(h.omega, xs) - xf).norm(), 1e-6 * xf.norm());
+}
+
+TEST(FlutterStart, WarmDirectEvaluationsEqualColdOnesInFewerIterations) {
+  // The crossing's refinement evaluates H a few 1e-4 apart in omega, and then the flow response
+  // at the last of them: each starts from the last evaluation's response. Against evaluations
+  // from scratch on fresh tables, the values agree to the solves' tolerance (1e-9 each).
+  const Slab s = isogai_slab();
+  coupling::TransferOptions o;
+  o.points = 3;
+  const double w1 = 0.2437, w2 = w1 * (1.0 + 2e-4);
+  const coupling::AeroTransfer warm(*s.sys, s.w0.data(), 0.0, 0.6, o);
+  const coupling::AeroTransfer cold(*s.sys, s.w0.data(), 0.0, 0.6, o), cold2(*s.sys, s.w0.data(), 0.0, 0.6, o);
+  const long t0 = warm.gmres_iterations();
+  warm.evaluate(w1);
+  const long first = warm.gmres_iterations() - t0;
+  const Eigen::MatrixXcd h2 = warm.evaluate(w2);
+  const long second = warm.gmres_iterations() - t0 - first;
+  Eigen::VectorXcd xs(4);
+  xs << 1.0, std::complex<double>(0.3, -0.2), std::complex<double>(0.0, w2), w2 * std::complex<double>(0.2, 0.3);
+  const Eigen::VectorXcd xf = warm.flow_response(w2, xs);
+  const long response = warm.gmres_iterations() - t0 - first - second;
+  const long c0 = cold.gmres_iterations();
+  const double e_h = relative_error(h2, cold.evaluate(w2));
+  const long c1 = cold2.gmres_iterations();
+  const Eigen::VectorXcd xf_cold = cold2.flow_response(w2, xs);
+  const long response_cold = cold2.gmres_iterations() - c1;
+  const double e_x = (xf - xf_cold).norm() / xf_cold.norm();
+  std::printf("[ H(iw) ] warm against cold: H %.2e, flow response %.2e; GMRES iterations: H %ld then %ld warm (cold "
+              "%ld), response %ld warm, %ld cold\n",
+              e_h, e_x, first, second, cold.gmres_iterations() - c0, response, response_cold);
+  EXPECT_LT(e_h, 1e-7);
+  EXPECT_LT(e_x, 1e-7);
+  // From 2e-4 off, GMRES has 5.3 of the 9 orders to go: measured 108 of 179 iterations. The
+  // response starts from the columns at its own frequency: 36 of 89.
+  EXPECT_LT(second, 3 * first / 4);
+  EXPECT_LT(response, response_cold / 2);
 }

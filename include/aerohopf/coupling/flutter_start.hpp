@@ -65,9 +65,13 @@ class AeroTransfer {
 
   /// Interpolated H_eff(omega), omega in [omega_min, omega_max] (throws outside).
   Eigen::MatrixXcd at(double omega) const;
-  /// H_eff(omega) by direct flow solves (omega > 0; for checks and off-table frequencies).
+  /// H_eff(omega) by direct flow solves (omega > 0; for checks and off-table frequencies). Each
+  /// solve starts from the last direct evaluation's flow response, which is kept (n complex flow
+  /// vectors) until flow_response(): the refinement's evaluations are a few 1e-4 apart in omega.
   Eigen::MatrixXcd evaluate(double omega) const;
-  /// The flow part of the eigenvector: x_f = -(A_ff - i omega)^{-1} A_fs x_s.
+  /// The flow part of the eigenvector: x_f = -(A_ff - i omega)^{-1} A_fs x_s, started from the
+  /// kept response of the last evaluate() combined by x_s's displacements (exact when omega is
+  /// that evaluation's and x_s = [q; i omega q]). Frees the kept response.
   Eigen::VectorXcd flow_response(double omega, const Eigen::VectorXcd& xs) const;
 
   double omega_min() const { return nodes_.front(); }
@@ -96,6 +100,7 @@ class AeroTransfer {
   TransferOptions opts_;
   std::vector<double> nodes_, weights_;  ///< ascending, with the barycentric weights
   std::vector<Eigen::MatrixXcd> H_;
+  mutable Eigen::MatrixXcd last_Y_;  ///< the last evaluate()'s flow response (empty: none)
   mutable long iterations_ = 0;
   mutable int solves_ = 0;
 };
