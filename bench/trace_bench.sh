@@ -4,6 +4,8 @@
 # by one steady solve at M 0.96 on the same grid, measured in one run of this script. Writes
 # bench/results/trace_agard_<preset>.json: points, wall time, the ratio, the first point's share (the p-k
 # eigen start) and the later points' mean cost in steady-solve equivalents.
+# The steady reference is solved twice, before and after the trace, and the ratio uses their mean:
+# on a shared machine one steady solve alone moved by 20-40 % between runs (steady_s_runs keeps both).
 # Usage: bench/trace_bench.sh [build dir] [preset]   (e.g. build/release tiny)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,14 +14,19 @@ preset=${2:-coarse}
 cmake --build "$build" --target aerohopf > /dev/null
 mkdir -p bench/results out
 out="out/bench_trace_agard_$preset"
-rm -rf "$out" "out/bench_steady_agard_$preset"
-"$build/src/aerohopf" -q steady examples/agard445/agard445.toml --out "out/bench_steady_agard_$preset" \
-  --set grid.preset="$preset" --set flow.mach=0.96
+rm -rf "$out" "out/bench_steady_agard_$preset" "out/bench_steady_agard_${preset}_after"
+steady() {
+  "$build/src/aerohopf" -q steady examples/agard445/agard445.toml --out "$1" --set grid.preset="$preset" \
+    --set flow.mach=0.96
+}
+steady "out/bench_steady_agard_$preset"
 "$build/src/aerohopf" -q trace examples/agard445/agard445.toml --out "$out" --set grid.preset="$preset"
+steady "out/bench_steady_agard_${preset}_after"
 PRESET="$preset" OUT="$out" python3 - <<'PY'
 import csv, json, os
 p, out = os.environ["PRESET"], os.environ["OUT"]
-steady = json.load(open(f"out/bench_steady_agard_{p}/summary.json"))["wall_s"]
+runs = [json.load(open(f"out/bench_steady_agard_{p}{sfx}/summary.json"))["wall_s"] for sfx in ("", "_after")]
+steady = sum(runs) / len(runs)
 trace = json.load(open(f"{out}/trace.json"))
 rows = list(csv.DictReader(open(f"{out}/boundary.csv")))
 later = [float(r["wall_s"]) for r in rows[1:]]
@@ -31,6 +38,7 @@ res = {
     "freq_ratio": [float(r["freq_ratio"]) for r in rows],
     "trace_wall_s": trace["wall_s"],
     "steady_s": steady,
+    "steady_s_runs": runs,
     "boundary_over_steady": trace["wall_s"] / steady,
     "first_point_over_steady": float(rows[0]["wall_s"]) / steady if rows else None,
     "later_point_mean_over_steady": (sum(later) / len(later)) / steady if later else None,

@@ -43,6 +43,9 @@ struct TraceCase {
   /// the first-order start-up, which moves the flow to the first-order solution and so throws
   /// most of the predictor's accuracy away (AGARD coarse: 9 steps a point, where 2 takes 5-6).
   int warm_order = 2;
+  /// The natural steps' warm steady solves: steps between first-order Jacobian assemblies for the
+  /// block ILU (steady.preconditioner_interval): from a predicted flow the Jacobian hardly moves.
+  int warm_preconditioner_interval = 3;
   /// The later points' Hopf Newton: linear solves to this constant relative tolerance (0:
   /// Eisenstat-Walker, whose first tolerance of 0.5 wastes a step on the predictor's O(0.1) residual).
   double newton_forcing = 1e-2;
@@ -72,6 +75,8 @@ TraceCase read_trace_case(const CaseFile& cf) {
   t.sequenced = method == "sequenced";
   t.warm_cfl = s.get_double("warm_cfl_start", t.warm_cfl, 1e-3, 1e12);
   t.warm_order = s.get_int("warm_startup_order", t.warm_order, 1, 2);
+  t.warm_preconditioner_interval =
+      s.get_int("warm_preconditioner_interval", t.warm_preconditioner_interval, 1, 1000);
   t.newton_forcing = s.get_double("newton_forcing", t.newton_forcing, 0.0, 0.5);
   t.sos_mach = s.get_doubles("speed_of_sound_mach", {});
   t.sos_m_s = same_length(s, "speed_of_sound_m_s", t.sos_mach.size());
@@ -267,6 +272,10 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
       }
     }
     flow::SteadyOptions warm = warm_steady_options(sopts, t, s.steady_target);
+    // Only here, not in the arclength correctors' equilibria: there (static equilibria, steady
+    // solves on a grid that moves between them) a kept Jacobian cut the first step of the
+    // incidence case on AGARD tiny, M 0.60 -> 0.62 became 0.61; why is not yet known.
+    warm.preconditioner_interval = t.warm_preconditioner_interval;
     warm.startup_order = t.warm_order;
     std::vector<double> w0;
     // From the predicted flow; if that fails, from the last flow itself (and no predictor from

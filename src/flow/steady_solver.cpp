@@ -30,6 +30,7 @@ SteadyOptions read_steady_options(const Section& s) {
   o.max_change = s.get_double("max_change", o.max_change, 1e-3, 10.0);
   o.max_retries = s.get_int("max_retries", o.max_retries, 0, 50);
   o.jacobian_interval = s.get_int("jacobian_interval", o.jacobian_interval, 1, 1000);
+  o.preconditioner_interval = s.get_int("preconditioner_interval", o.preconditioner_interval, 1, 1000);
   o.stall_steps = s.get_int("stall_steps", o.stall_steps, 2, 100000);
   o.stall_cfl = s.get_double("stall_cfl", o.stall_cfl, 0.0, 1e20);
   s.finish();
@@ -209,6 +210,7 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
       // solve); M is formed in place for the factorisation and undone afterwards.
       if (++since_jacobian >= opts.jacobian_interval || refresh_jacobian) {
         assemble_jacobian(sys, w.data(), 1, A1);
+        ++res.jacobian_updates;
         since_jacobian = 0;
         refresh_jacobian = false;
       }
@@ -217,11 +219,24 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
       shift_in_place(A1);
       ilu.factor(A1);
       shift_in_place(A1);  // -(S - A1) + S = A1 again
+    } else if (opts.preconditioner_interval > 1) {
+      // The Jacobian is kept, and reassembled every few steps: near convergence it hardly moves
+      // (a trace's warm start, AGARD coarse: 0.55 s an assembly, a third of a step).
+      if (++since_jacobian >= opts.preconditioner_interval || refresh_jacobian) {
+        assemble_jacobian(sys, w.data(), 1, P);
+        ++res.jacobian_updates;
+        since_jacobian = 0;
+        refresh_jacobian = false;
+      }
+      res.jacobian_s += t.seconds();
+      t.reset();
+      ilu.factor_diagonal_minus(P, shift);
     } else {
       // The preconditioner is factorised in the Jacobian's own storage: one block matrix in
       // memory, not two (the Jacobian is assembled afresh every step).
       ilu.release();
       assemble_jacobian(sys, w.data(), 1, P);
+      ++res.jacobian_updates;
       res.jacobian_s += t.seconds();
       t.reset();
       shift_in_place(P);

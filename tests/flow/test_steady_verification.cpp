@@ -150,9 +150,11 @@ namespace {
 struct Restart {
   SteadyResult res;
   double first_drop = 0.0;
+  std::vector<double> w;
 };
 
-Restart restart_at_new_mach(EulerSystem& sys, std::vector<double> w, bool shifted, double target) {
+Restart restart_at_new_mach(EulerSystem& sys, std::vector<double> w, bool shifted, double target,
+                            int preconditioner_interval = 1) {
   const Cons<double> old_inf = sys.free_stream();
   FlowOptions o = sys.options();
   o.mach = 0.56;
@@ -168,9 +170,11 @@ Restart restart_at_new_mach(EulerSystem& sys, std::vector<double> w, bool shifte
   so.target_residual = target;
   so.stall_steps = 3;
   so.max_steps = 40;
+  so.preconditioner_interval = preconditioner_interval;
   Restart r;
   r.res = solve_steady(sys, w, so, {});
   r.first_drop = r.res.history.empty() ? 1.0 : r.res.history.front().linear_drop;
+  r.w = std::move(w);
   o.mach = 0.50;
   sys.set_options(o);
   return r;
@@ -199,4 +203,32 @@ TEST(SteadyVerification, ARestartAtANewMachNumberConvergesOnceShiftedToItsFreeSt
   ASSERT_TRUE(shifted.res.converged) << shifted.res.message;
   EXPECT_LE(shifted.res.steps, 7);
   EXPECT_LT(shifted.first_drop, 0.02);
+}
+
+TEST(SteadyVerification, AKeptPreconditionerJacobianConvergesToTheSameFlowWithFewerAssemblies) {
+  // The trace's warm start (the flow at M 0.50 shifted to M 0.56, CFL 1e3) with the block ILU
+  // built from a first-order Jacobian assembled every step, and from one kept for 3 steps. The
+  // preconditioner changes the path, not the solution: both meet the same residual target, so
+  // the flows agree to what that residual allows.
+  FlowOptions o;
+  o.mach = 0.50;
+  Solved s = solve(grid::make_agard_wing(grid::agard_preset("tiny")), o);
+  ASSERT_TRUE(s.res.converged) << s.res.message;
+  const Restart every = restart_at_new_mach(*s.sys, s.w, true, s.res.residual, 1);
+  const Restart kept = restart_at_new_mach(*s.sys, s.w, true, s.res.residual, 3);
+  ASSERT_TRUE(every.res.converged) << every.res.message;
+  ASSERT_TRUE(kept.res.converged) << kept.res.message;
+  double diff = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < kept.w.size(); ++i) {
+    diff = std::max(diff, std::abs(kept.w[i] - every.w[i]));
+    scale = std::max(scale, std::abs(every.w[i]));
+  }
+  std::printf("every step: %d steps, %d assemblies, %d GMRES; kept for 3: %d steps, %d assemblies, %d GMRES; "
+              "max |dw| / max |w| = %.2e\n",
+              every.res.steps, every.res.jacobian_updates, every.res.linear_iterations, kept.res.steps,
+              kept.res.jacobian_updates, kept.res.linear_iterations, diff / scale);
+  EXPECT_EQ(every.res.jacobian_updates, every.res.steps);
+  EXPECT_LE(kept.res.jacobian_updates, (kept.res.steps + 2) / 3);
+  EXPECT_LE(kept.res.steps, every.res.steps + 1);
+  EXPECT_LT(diff / scale, 1e-7);
 }

@@ -34,6 +34,12 @@ struct SteadyOptions {
   double max_change = 0.5;       ///< largest relative density/pressure change per step
   int max_retries = 6;           ///< CFL cuts (x 0.1) after a failed step before giving up
   int jacobian_interval = 3;     ///< operator first_order only: steps between Jacobian updates
+  /// Operators matrix_free and exact: steps between updates of the first-order Jacobian that the
+  /// block ILU is built from (1: every step, factorised in the Jacobian's own storage; more keeps
+  /// the Jacobian, one more block matrix in memory, and refactorises it with each step's pseudo-time
+  /// shift). Reassembled also after an order switch, a CFL cut or a linear solve that missed its
+  /// tolerance.
+  int preconditioner_interval = 1;
   int stall_steps = 15;          ///< at CFL >= stall_cfl: stop after this many steps without a new minimum
   double stall_cfl = 0.0;        ///< stalls count from this CFL on (0: 1e4 cfl_start)
 };
@@ -62,6 +68,7 @@ struct SteadyResult {
   std::vector<SteadyStep> history;
   std::string message;
   double jacobian_s = 0.0, ilu_s = 0.0, krylov_s = 0.0;  ///< time spent, summed over steps
+  int jacobian_updates = 0;  ///< first-order Jacobian assemblies (the block ILU's matrix)
 };
 
 /// True if every cell of the flow state w has positive density and pressure (and no NaN).

@@ -44,6 +44,16 @@ class BlockIlu0 {
     for (int r = 0; r < a.block_rows(); ++r) lu_[a.diagonal_index(r)].diagonal().array() -= shift;
     factor_in_storage(a.row_ptr(), a.col_idx(), diagonal_indices(a));
   }
+  /// L U ~= diag(d) - A (d: one value per block row, on its whole diagonal) from a matrix of
+  /// either precision, which is left as it is: the pseudo-transient Newton matrix from a kept
+  /// Jacobian.
+  template <class U>
+  void factor_diagonal_minus(const BlockSparseMatrix<B, U>& a, const std::vector<double>& d) {
+    lu_.resize(a.nnz_blocks());
+    for (int idx = 0; idx < a.nnz_blocks(); ++idx) lu_[idx] = -a.block_at(idx).template cast<T>();
+    for (int r = 0; r < a.block_rows(); ++r) lu_[a.diagonal_index(r)].diagonal().array() += static_cast<T>(d[r]);
+    factor_in_storage(a.row_ptr(), a.col_idx(), diagonal_indices(a));
+  }
   /// The same, factorising in a's own storage, which a gives up (half the memory of a copy).
   void factor(Matrix&& a);
   /// L U ~= A - shift I in a's own storage, which a gives up.
