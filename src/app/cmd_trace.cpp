@@ -623,6 +623,11 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
       }
     };
   }
+  o.on_failure = [](double ds, const stability::HopfBranchPoint& from, double wall_s, const std::string& why) {
+    spdlog::info("trace: the corrector from M {:.5f} with arclength step {:.4g} failed after {:.1f} s ({}); cutting the "
+                 "step",
+                 from.lambda, ds, wall_s, why);
+  };
   std::vector<stability::HopfBranchPoint> last;  // the checkpoint's secant
   const auto on_point = [&](const stability::HopfBranchPoint& pt) {
     std::vector<double> pp = p;

@@ -755,9 +755,16 @@ HopfBranch Tracer::run() {
       return br_;
     }
     const auto t0 = clock::now();
+    const auto try_step = [&](double d) {
+      const auto t = clock::now();
+      Outcome r = attempt(d);
+      if (!r.ok && o_.on_failure)
+        o_.on_failure(d, br_.points.back(), std::chrono::duration<double>(clock::now() - t).count(), r.why);
+      return r;
+    };
     int cuts = 0;
     bool stepped_over = false;
-    Outcome out = attempt(ds);
+    Outcome out = try_step(ds);
     while (!out.ok) {
       ++cuts;
       ++br_.step_cuts;
@@ -771,7 +778,7 @@ HopfBranch Tracer::run() {
         turn_limit_ = std::min(2.0 * o_.max_turn_deg, 89.0);
         for (double f : {4.0, 16.0}) {
           ds = std::min(o_.ds_max, f * std::max(br_.points.back().ds, o_.ds_min));
-          out = attempt(ds);
+          out = try_step(ds);
           if (out.ok) break;
         }
         turn_limit_ = o_.max_turn_deg;
@@ -788,7 +795,7 @@ HopfBranch Tracer::run() {
         return br_;
       }
       ds *= 0.5;
-      out = attempt(ds);
+      out = try_step(ds);
     }
     if (!accept(std::move(out.pt), ds, cuts, std::chrono::duration<double>(clock::now() - t0).count())) return br_;
     ds = br_.points.back().ds_next;

@@ -306,10 +306,24 @@ TEST(CircleBranchRecovery, FarTooLargeStepsAreCutAndTheTraceCompletes) {
   ASSERT_TRUE(start.converged) << start.message;
   ContinuationOptions o = circle_options(HopfForm::Reduced);
   o.ds0 = o.ds_max = 2.0;  // the first step asks for lambda = 1.8: no Hopf point there
+  std::vector<double> failed_ds;
+  std::vector<std::string> failed_why;
+  o.on_failure = [&](double ds, const HopfBranchPoint& from, double wall_s, const std::string& why) {
+    failed_ds.push_back(ds);
+    failed_why.push_back(why);
+    EXPECT_GE(wall_s, 0.0);
+    EXPECT_GT(from.lambda, 0.0);
+  };
   const HopfBranch br = trace_hopf_branch(sys, {start.mu, 0.6}, start, o);
   report("circle, ds0 = 2", br, circle_error(br), 0.0);
   EXPECT_GE(br.step_cuts, 2);
   EXPECT_GE(br.points.at(1).cuts, 2);
+  // Every cut was reported, the first at the step asked for, each with its reason; the first
+  // point's cuts halved the step each time.
+  ASSERT_EQ(static_cast<int>(failed_ds.size()), br.step_cuts);
+  EXPECT_DOUBLE_EQ(failed_ds.front(), 2.0);
+  EXPECT_DOUBLE_EQ(failed_ds.at(1), 1.0);
+  for (const auto& w : failed_why) EXPECT_FALSE(w.empty());
   expect_rounds_the_fold(br);
 }
 
