@@ -205,31 +205,28 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
       for (int idx = 0; idx < J.nnz_blocks(); ++idx) J.block_at(idx) *= -1;
       J.add_to_diagonal(shift);
     };
-    if (keep_a1) {
-      // A1 is reassembled every few steps (and after an order switch or a failed linear
-      // solve); M is formed in place for the factorisation and undone afterwards.
-      if (++since_jacobian >= opts.jacobian_interval || refresh_jacobian) {
-        assemble_jacobian(sys, w.data(), 1, A1);
+    // A kept Jacobian is reassembled every `interval` steps, and after an order switch, a CFL
+    // cut or a failed linear solve.
+    const auto update = [&](auto& J, int interval) {
+      if (++since_jacobian >= interval || refresh_jacobian) {
+        assemble_jacobian(sys, w.data(), 1, J);
         ++res.jacobian_updates;
         since_jacobian = 0;
         refresh_jacobian = false;
       }
       res.jacobian_s += t.seconds();
       t.reset();
+    };
+    if (keep_a1) {
+      // A1 is also the operator; M is formed in place for the factorisation and undone afterwards.
+      update(A1, opts.jacobian_interval);
       shift_in_place(A1);
       ilu.factor(A1);
       shift_in_place(A1);  // -(S - A1) + S = A1 again
     } else if (opts.preconditioner_interval > 1) {
-      // The Jacobian is kept, and reassembled every few steps: near convergence it hardly moves
-      // (a trace's warm start, AGARD coarse: 0.55 s an assembly, a third of a step).
-      if (++since_jacobian >= opts.preconditioner_interval || refresh_jacobian) {
-        assemble_jacobian(sys, w.data(), 1, P);
-        ++res.jacobian_updates;
-        since_jacobian = 0;
-        refresh_jacobian = false;
-      }
-      res.jacobian_s += t.seconds();
-      t.reset();
+      // Near convergence the Jacobian hardly moves (a trace's warm start, AGARD coarse: 0.5 s an
+      // assembly, a third of a step).
+      update(P, opts.preconditioner_interval);
       ilu.factor_diagonal_minus(P, shift);
     } else {
       // The preconditioner is factorised in the Jacobian's own storage: one block matrix in

@@ -70,8 +70,9 @@ struct ContinuationOptions {
   /// Sequenced: the equilibrium solver, and the GMRES tolerance of its tangents dw/dp.
   EquilibriumSolver equilibrium;
   double tangent_tol = 1e-4;  ///< a Newton matrix column: 1e-4 costs a digit per step at most
-  /// Called after every failed corrector, before the step is cut (progress output on long traces):
-  /// the step tried, the point it started from, the seconds the corrector took, and why it failed.
+  /// Called after every failed corrector (progress output on long traces), the tries to step over
+  /// a corner included, so it can be called more often than HopfBranch::step_cuts counts: the step
+  /// tried, the point it started from, the seconds the corrector took, and why it failed.
   std::function<void(double ds, const HopfBranchPoint& from, double wall_s, const std::string& why)> on_failure;
 };
 
