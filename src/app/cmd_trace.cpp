@@ -272,9 +272,11 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
       }
     }
     flow::SteadyOptions warm = warm_steady_options(sopts, t, s.steady_target);
-    // Only here, not in the arclength correctors' equilibria: there (static equilibria, steady
-    // solves on a grid that moves between them) a kept Jacobian cut the first step of the
-    // incidence case on AGARD tiny, M 0.60 -> 0.62 became 0.61; why is not yet known.
+    // Only here, not in the arclength correctors' equilibria. There a kept Jacobian cut the first
+    // step of the incidence case on AGARD tiny (M 0.60 -> 0.62 became 0.61): the sequenced
+    // corrector's 7th step found no line-search step below a scaled Hopf residual of 8.5e-8, most
+    // likely the floor its static equilibria leave: they stop anywhere in the two orders below
+    // their target, which moves with the solver's path (with a Jacobian every step, below ftol).
     warm.preconditioner_interval = t.warm_preconditioner_interval;
     warm.startup_order = t.warm_order;
     std::vector<double> w0;
