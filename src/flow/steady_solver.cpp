@@ -232,13 +232,9 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
       // The preconditioner is factorised in the Jacobian's own storage: one block matrix in
       // memory, not two (the Jacobian is assembled afresh every step).
       ilu.release();
-      assemble_jacobian(sys, w.data(), 1, P);
-      ++res.jacobian_updates;
-      res.jacobian_s += t.seconds();
-      t.reset();
+      update(P, 1);
       shift_in_place(P);
       ilu.factor(std::move(P));
-      refresh_jacobian = false;
     }
     res.ilu_s += t.seconds();
     const bool exact_assembled = J2 && order == 2;
