@@ -291,8 +291,8 @@ std::vector<double> steady_equilibrium(const coupling::AeroelasticSystem& sys, s
     spdlog::debug("steady step {}: order {}, residual {:.3e}, CFL {:.3g}, {} GMRES (drop {:.1e}), relaxation {:.2f}",
                   s.step, s.order, s.residual, s.cfl, s.linear_iterations, s.linear_drop, s.relaxation);
   });
-  if (!st.converged) fail("the steady flow at M = {} did not converge: {}", flow.options().mach, st.message);
-  spdlog::info("steady flow at M = {}: {:.1f} orders in {} steps ({:.1f} s)", flow.options().mach, st.drop_orders, st.steps,
+  if (!st.converged) fail("the steady flow at M = {:.6g} did not converge: {}", flow.options().mach, st.message);
+  spdlog::info("steady flow at M = {:.6g}: {:.1f} orders in {} steps ({:.1f} s)", flow.options().mach, st.drop_orders, st.steps,
                clock.seconds());
   if (result) *result = st;
   return sys.rest_state(&wf);
