@@ -13,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -230,6 +231,12 @@ flow::SteadyOptions warm_steady_options(const flow::SteadyOptions& sopts, const 
   return warm;
 }
 
+flow::Cons<double> free_stream_at(const HopfModel& model, double mach) {
+  flow::FlowOptions fo = model.fopts;
+  fo.mach = mach;
+  return flow::free_stream(fo);
+}
+
 /// One traced point: the model at `mach`, the steady flow from s.wf, the Hopf solve from s.
 /// Returns false (with the reason) if any stage fails.
 bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts, double mach,
@@ -248,11 +255,7 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
     // or from the last flow where that is not physical (a shock that moved a cell). Either is
     // shifted to this Mach number's free stream exactly (flow::shift_state says why): the secant
     // alone leaves an O(dM^2) uniform offset, the last flow an O(dM) one.
-    const auto U = [&](double m) {
-      flow::FlowOptions fo = model.fopts;
-      fo.mach = m;
-      return flow::free_stream(fo);
-    };
+    const auto U = [&](double m) { return free_stream_at(model, m); };
     const auto shift = [&](std::vector<double>& w, double a_used) {
       const flow::Cons<double> u = U(mach), uk = U(s.mach);
       const flow::Cons<double> ukm = a_used != 0.0 ? U(s.prev_mach) : uk;
@@ -544,6 +547,7 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
   std::vector<stability::HopfBranchPoint> previous;
   std::vector<double> p{model.mu_fixed, speed_ratio_at(t, hc, t.mach_start), t.mach_start};
   stability::HopfResult start;
+  std::optional<Stopwatch> first_clock;  // from the first point's steady solve on
   double steady_target = 0.0;  // the first point's steady residual: the sequenced equilibria's target
   if (resume && std::ifstream(ck).good()) {
     const nlohmann::json j = nlohmann::json::parse(std::ifstream(ck));
@@ -557,6 +561,7 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
     spdlog::info("trace: resuming after {} points (M = {:.4f}) from {}", rows.size(), previous.back().lambda, ck);
   } else {
     std::vector<double> p2;
+    first_clock.emplace();
     TraceState s = first_point(model, t, sopts, out, start, p2);
     steady_target = s.steady_target;
     if (!hc.full_form) start.w = model.system(t.mach_start)->rest_state(&s.wf);  // the full form has its own
@@ -566,14 +571,29 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
     o.scale[1] = std::abs(start.mu);
     o.scale[2] = std::abs(start.omega);
   }
+  std::size_t n_flow = 0;
   {
     const std::vector<double> w0 = previous.empty() ? start.w : previous.back().w;
     const double m0 = previous.empty() ? t.mach_start : previous.back().lambda;
     const coupling::AeroelasticDynamics& d0 = md.at(m0);
+    n_flow = d0.system().n_flow();
     o.hopf = hopf_options(hc, d0, w0, md.inner_params({p[0], p[1], m0}), k);
     o.hopf.form = stability::HopfForm::Full;
     o.hopf.k_mu = k;
   }
+  // dw/dM ~ the change of free stream in every cell, the structure held: the preconditioner's Mach
+  // column (stability::HopfOptions::equilibrium_direction says why).
+  o.hopf.equilibrium_direction = [&](const std::vector<double>&, const std::vector<double>& pp, std::size_t kk,
+                                     std::vector<double>& dw) {
+    if (kk != 2) return false;
+    const double h = 1e-6 * std::max(1.0, std::abs(pp[2]));
+    const flow::Cons<double> up = free_stream_at(model, pp[2] + h), um = free_stream_at(model, pp[2] - h);
+    const std::size_t cells = n_flow / flow::kNumVars;
+    std::fill(dw.begin(), dw.end(), 0.0);
+    for (std::size_t c = 0; c < cells; ++c)
+      for (int v = 0; v < flow::kNumVars; ++v) dw[flow::kNumVars * c + v] = (up[v] - um[v]) / (2.0 * h);
+    return true;
+  };
   if (t.sequenced) {
     o.method = stability::ContinuationMethod::Sequenced;
     o.equilibrium = [&](std::vector<double>& w, const std::vector<double>& pp, int step, std::string& why) {
@@ -625,6 +645,37 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
       }
     };
   }
+  if (!t.sequenced) {
+    // The coupled corrector starts from the predictor's flow re-solved at its Mach number (on the
+    // grid at its deflection), shifted to that free stream first (flow::shift_state says why).
+    o.predict_equilibrium = [&](std::vector<double>& w, const std::vector<std::pair<double, double>>& blend,
+                                const std::vector<double>& pp, std::string& why) {
+      const coupling::AeroelasticSystem& sys = md.at(pp[2]).system();
+      const std::size_t nf = sys.n_flow();
+      std::vector<double> wf(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(nf));
+      flow::Cons<double> d = free_stream_at(model, pp[2]);  // minus the blend's free stream
+      for (const auto& [m, c] : blend) {
+        const flow::Cons<double> u = free_stream_at(model, m);
+        for (int v = 0; v < flow::kNumVars; ++v) d[v] -= c * u[v];
+      }
+      flow::shift_state(wf, d);
+      if (!flow::physical_state(wf)) wf.assign(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(nf));
+      sys.set_structure_state(w.data() + nf);  // the grid at the predictor's deflection
+      flow::EulerSystem flow = sys.flow();
+      flow::SteadyOptions warm = warm_steady_options(sopts, t, steady_target);
+      warm.startup_order = t.warm_order;
+      Stopwatch clock;
+      const flow::SteadyResult st = flow::solve_steady(flow, wf, warm, {});
+      if (!st.converged) {
+        why = fmt::format("the predictor's flow at M {:.6f}: {}", pp[2], st.message);
+        return false;
+      }
+      spdlog::debug("trace: the predictor's flow at M {:.6f}: {:.1f} orders in {} steps ({:.1f} s)", pp[2],
+                    st.drop_orders, st.steps, clock.seconds());
+      std::copy(wf.begin(), wf.end(), w.begin());
+      return true;
+    };
+  }
   o.on_failure = [](double ds, const stability::HopfBranchPoint& from, double wall_s, const std::string& why) {
     spdlog::info("trace: the corrector from M {:.5f} with arclength step {:.4g} failed after {:.1f} s ({}); cutting the "
                  "step",
@@ -665,6 +716,7 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
     pp[k] = start.mu;
     stability::HopfBranchPoint first = stability::branch_start(start, t.mach_start, o.ds0);
     first.newton_steps = start.newton_steps;  // the row reports the first point's own solve
+    first.wall_s = first_clock->seconds();     // the p-k start included, as in the natural trace
     for (long it : start.linear_iterations) first.linear_iterations += it;
     on_point(first);
     br = stability::continue_hopf_branch(md, pp, {first}, o, on_point);

@@ -1,3 +1,4 @@
+#include <limits>
 // Hopf-branch continuation. The corrector is Newton-Krylov (KINSOL) on the extended system
 // F(x) = [R_A(u; p_b); a^T (x - x_ref)] with x = (u, p_b): u the HopfOperator unknown with one of
 // (mu, lambda) in its parameter slot, p_b the other, and a the arclength (or a natural, lambda =
@@ -89,9 +90,12 @@ class Extended {
  public:
   Extended(const DynamicalSystem& sys, std::vector<double> p, const Point& pt, const std::vector<double>& q,
            const ContinuationOptions& o, Roles r)
-      : op_(sys, with_params(std::move(p), pt, o), guess(pt, q, r), op_options(o, r), o.hopf.preconditioner_level),
+      : op_(sys, with_params(p, pt, o), guess(pt, q, r), op_options(o, r), o.hopf.preconditioner_level),
         roles_(r),
-        n_(op_.size()) {
+        n_(op_.size()),
+        p_(with_params(std::move(p), pt, o)),
+        n_state_(sys.size()) {
+    if (op_.full()) direction_ = o.hopf.equilibrium_direction;
     for (auto* v : {&a_, &xref_, &col_, &zc_, &t_, &f_}) v->assign(n_ + 1, 0.0);
   }
   std::size_t size() const { return n_ + 1; }
@@ -175,10 +179,15 @@ class Extended {
     return h;
   }
   void border_column(const double* x);
+  void border_solve(const double* x);
 
   detail::HopfOperator op_;
   Roles roles_;
   std::size_t n_;
+  std::vector<double> p_;  // the parameters, p_border's as at construction
+  std::size_t n_state_;
+  std::function<bool(const std::vector<double>&, const std::vector<double>&, std::size_t, std::vector<double>&)>
+      direction_;  // HopfOptions::equilibrium_direction, for the full form
   std::vector<double> a_, xref_, col_, col_x_, zc_, t_, f_, extra_;
   double denom_ = 0.0;
 };
@@ -210,7 +219,7 @@ void Extended::setup(const double* x) {
     xs[n_ - 1] += 1e-7 * (1.0 + std::abs(xs[n_ - 1]));
     op_.setup(xs.data());
   }
-  op_.precondition(col_.data(), zc_.data());
+  border_solve(x);
   double az = 0.0, mag = std::abs(a_[n_]);
   for (std::size_t i = 0; i < n_; ++i) {
     az += a_[i] * zc_[i];
@@ -223,6 +232,28 @@ void Extended::setup(const double* x) {
         "row is tangent to the branch: |denominator| = {:.1e})",
         x[index(0)], x[index(1)], std::abs(denom_));
   }
+}
+
+// zc = M^{-1} col, or with HopfOptions::equilibrium_direction's d = dw/dp_border (the full form):
+// -d + M^{-1} (col + R_A' d), R_A' d ~ -col.
+void Extended::border_solve(const double* x) {
+  std::vector<double> d;
+  if (direction_) {
+    std::vector<double> p = p_, w(x, x + n_state_);
+    p[roles_.k_border] = x[n_];
+    d.assign(n_state_, 0.0);
+    if (!direction_(w, p, roles_.k_border, d)) d.clear();
+  }
+  if (d.empty()) {
+    op_.precondition(col_.data(), zc_.data());
+    return;
+  }
+  d.resize(n_, 0.0);  // the eigenvector rows and (mu, omega) do not move
+  std::vector<double> jd(n_), rest(n_);
+  op_.jacobian_times(x, d.data(), jd.data());
+  for (std::size_t i = 0; i < n_; ++i) rest[i] = col_[i] + jd[i];
+  op_.precondition(rest.data(), zc_.data());
+  for (std::size_t i = 0; i < n_; ++i) zc_[i] -= d[i];
 }
 
 // z = [M, col; a_u^T, a_b]^{-1} r by block elimination with z_c = M^{-1} col.
@@ -560,6 +591,9 @@ class Tracer {
   /// The corrector from pred with the constraint weight^T (x - x_pred) = 0.
   Outcome corrector(const Point& pred, const std::vector<double>& q, Roles r, const Coords& weight);
   Point tangent_predictor(const std::vector<double>& q, double dl);
+  Point first_predictor(const std::vector<double>& q, double dl, bool tangent);
+  Point settle(const Point& pred, const std::vector<std::pair<double, double>>& blend);
+  bool settles() const { return o_.predict_equilibrium && o_.method == ContinuationMethod::PseudoArclength; }
   Point land(const Point& last, const Point& next, Roles roles);
   bool crosses_end(const Point& last, const Point& next) const {
     return last.lambda != o_.lambda_end && (next.lambda - o_.lambda_end) * (last.lambda - o_.lambda_end) <= 0.0;
@@ -611,6 +645,40 @@ Point Tracer::tangent_predictor(const std::vector<double>& q, double dl) {
   return ex.unpack(x);
 }
 
+// The first step's predictor (no secant yet): the tangent predictor, or (tangent false, or if that
+// fails) the last point itself at lambda + dl.
+Point Tracer::first_predictor(const std::vector<double>& q, double dl, bool tangent) {
+  Point still = br_.points.back();
+  normalise(q, still);
+  still.lambda += dl;
+  if (!tangent) return still;
+  try {
+    return tangent_predictor(q, dl);
+  } catch (const Error&) {  // keep the last point
+  }
+  return still;
+}
+
+// pred with its equilibrium re-solved at its (lambda, mu) by ContinuationOptions::predict_equilibrium;
+// pred itself if there is no hook or it fails. Kept whatever its residual: the re-solved
+// equilibrium moves the residual into the eigenvector rows, which Newton clears in a few steps as
+// in the natural trace, while a residual left in the flow rows it does not clear at all (AGARD
+// coarse at 1 deg, M 0.60 -> 0.62: 2.9 against 0.29, but the latter a uniform offset of the
+// free stream, flow::shift_state).
+Point Tracer::settle(const Point& pred, const std::vector<std::pair<double, double>>& blend) {
+  if (!settles()) return pred;
+  Point moved = pred;
+  std::vector<double> p = p_;
+  p[o_.k_lambda] = pred.lambda;
+  p[o_.k_mu] = pred.mu;
+  std::string why;
+  try {
+    if (o_.predict_equilibrium(moved.w, blend, p, why)) return moved;
+  } catch (const Error&) {
+  }
+  return pred;
+}
+
 // The paper's method: lambda += dlambda, solve_hopf from the previous point, extrapolated to the
 // new lambda (secant, or the tangent at the first step) so that the guess is no Hopf point of
 // A(w, p) itself (A - i omega I would be singular there when A does not depend on lambda).
@@ -654,7 +722,11 @@ Outcome Tracer::first_arclength_step(double ds) {
   const std::vector<double> q = fresh_q(last);
   try {
     const double dl = clip_dlambda(dir_ * ds * s_[0]);
-    const Point pred = tangent_predictor(q, dl);
+    // With the equilibrium re-solved, from the last point itself, not from the tangent: that comes
+    // from the bordered preconditioner, not an exact solve, and can be far worse than no
+    // predictor (AGARD coarse at 1 deg, M 0.60 -> 0.62: a residual of 8.9e2 against 0.29).
+    const Point pred =
+        settles() ? settle(first_predictor(q, dl, false), {{last.lambda, 1.0}}) : first_predictor(q, dl, true);
     step_roles_ = roles(false);
     return corrector(pred, q, step_roles_, {1.0 / s_[0], 0.0, 0.0});
   } catch (const Error& e) {
@@ -678,8 +750,9 @@ Outcome Tracer::arclength_step(double ds) {
   norm = std::sqrt(norm);
   if (!(norm > 0.0)) return Outcome{false, {}, "the last two points coincide in (lambda, mu, omega): no secant"};
   for (double& t : tau) t /= norm;
-  const Point pred = lerp(prev, last, 1.0 + ds / norm, q);
   try {
+    const double t = 1.0 + ds / norm;  // prev + t (last - prev)
+    const Point pred = settle(lerp(prev, last, t, q), {{prev.lambda, 1.0 - t}, {last.lambda, t}});
     step_roles_ = roles(std::abs(tau[1]) > std::abs(tau[0]));  // mu moves more: lambda is the Hopf unknown
     Outcome out = corrector(pred, q, step_roles_, {tau[0] / s_[0], tau[1] / s_[1], tau[2] / s_[2]});
     if (!out.ok) return out;

@@ -37,7 +37,8 @@ HopfOperator::HopfOperator(const DynamicalSystem& sys, std::vector<double> p, co
     : sys_(sys), p_(std::move(p)), q_store_(borrow ? std::vector<double>() : g.q),
       w0_store_(borrow ? std::vector<double>() : g.w), q_(borrow ? g.q : q_store_), w0_(borrow ? g.w : w0_store_),
       k_(o.k_mu), n_(sys.size()),
-      off_p1_(o.form == HopfForm::Full ? sys.size() : 0), full_(o.form == HopfForm::Full), level_(level) {
+      off_p1_(o.form == HopfForm::Full ? sys.size() : 0), full_(o.form == HopfForm::Full), level_(level),
+      direction_(o.form == HopfForm::Full ? o.equilibrium_direction : nullptr) {
   for (auto* v : {&ap1_mu_, &ap2_mu_, &zr_, &zi_, &z_mu_re_, &z_mu_im_, &z_om_re_, &z_om_im_}) v->assign(n_, 0.0);
   if (full_)
     for (auto* v : {&r_mu_, &dw_mu_, &t1_, &t2_, &re_, &im_}) v->assign(n_, 0.0);
@@ -166,6 +167,26 @@ void HopfOperator::jacobian_times(const double* u, const double* v, double* jv) 
   jv[off_p1_ + 2 * n_ + 1] = dot(q_, vy);
 }
 
+// dw_mu = A^{-1} R_mu by the shifted solver, or with HopfOptions::equilibrium_direction's
+// d = dw/dmu (A d ~ -R_mu): -d + A^{-1} (R_mu + A d).
+void HopfOperator::mu_column_solve(const State& s) {
+  std::fill(im_.begin(), im_.end(), 0.0);
+  std::vector<double> d;
+  if (direction_) {
+    d.assign(n_, 0.0);
+    if (!direction_(std::vector<double>(s.w, s.w + n_), p_, k_, d)) d.clear();
+  }
+  if (d.empty()) {
+    a0_->solve(r_mu_.data(), im_.data(), dw_mu_.data(), zi_.data());
+    return;
+  }
+  std::vector<double> rest(n_);
+  sys_.jacobian_times(s.w, p_, d.data(), rest.data());
+  for (std::size_t i = 0; i < n_; ++i) rest[i] += r_mu_[i];
+  a0_->solve(rest.data(), im_.data(), dw_mu_.data(), zi_.data());
+  for (std::size_t i = 0; i < n_; ++i) dw_mu_[i] -= d[i];
+}
+
 void HopfOperator::setup(const double* u) {
   linearise(u);
   const State s = state(u);
@@ -182,8 +203,7 @@ void HopfOperator::setup(const double* u) {
   // Full form: mu also moves w, by dw_mu = A^{-1} R_mu, so the mu column becomes the total
   // derivative (AP)_mu - (AP)_w dw_mu (exact block elimination of the equilibrium rows).
   if (full_) {
-    std::fill(im_.begin(), im_.end(), 0.0);
-    a0_->solve(r_mu_.data(), im_.data(), dw_mu_.data(), zi_.data());
+    mu_column_solve(s);
     d_ap_dw(s, dw_mu_.data(), t1_.data(), t2_.data());
     for (std::size_t i = 0; i < n_; ++i) {
       re_[i] = ap1_mu_[i] - t1_[i];

@@ -17,6 +17,8 @@ class HopfOperator {
   HopfOperator(const DynamicalSystem& sys, std::vector<double> p, const HopfGuess& guess, const HopfOptions& o,
                JacobianLevel level, bool borrow = false);
   std::size_t size() const { return off_p1_ + 2 * n_ + 2; }
+  /// The full form: w is an unknown (the first n entries of u).
+  bool full() const { return full_; }
   /// Packs a guess into the unknown vector.
   std::vector<double> pack(const HopfGuess& g) const;
   /// Copies mu, omega, P1, P2 and w out of an unknown vector.
@@ -61,6 +63,7 @@ class HopfOperator {
   State state(const double* u);
   void linearise(const double* u);  // (AP1)_mu, (AP2)_mu, R_mu at u, cached
   void d_ap_dw(const State& s, const double* dw, double* d1, double* d2);
+  void mu_column_solve(const State& s);  // dw_mu_ (full form, setup)
 
   const DynamicalSystem& sys_;
   std::vector<double> p_;
@@ -70,6 +73,7 @@ class HopfOperator {
   std::size_t k_, n_, off_p1_;
   bool full_;
   JacobianLevel level_;
+  decltype(HopfOptions::equilibrium_direction) direction_;  ///< full form: for the mu column
   // Memory: the reduced form keeps 8 vectors of n (the two (AP)_mu, the two bordering columns as
   // real and imaginary parts, two scratch) plus q and w0 unless borrowed; the full form 6 more, and
   // 3 for d_ap_dw's scratch once it is used (full form, state_derivative).

@@ -159,6 +159,8 @@ TEST_P(CliTraceIsogai, ArclengthPointsAreHopfPointsOfTheReducedForm) {
     EXPECT_NE(it, rows[0].end()) << name;
     return static_cast<std::size_t>(it - rows[0].begin());
   };
+  // The first row's time is its own solve's, p-k start included (it was left at 0).
+  for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_GT(std::stod(rows[i][col("wall_s")]), 0.0) << "row " << i;
   const std::vector<std::string>& last = rows.back();
   const double mach = std::stod(last[col("mach")]), r = std::stod(last[col("speed_ratio")]),
                omega = std::stod(last[col("omega")]);

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <iostream>
 
+#include <Eigen/LU>
+
 #include "aerohopf/core/error.hpp"
 #include "aerohopf/stability/eigen_start.hpp"
 #include "aerohopf/stability/hopf_continuation.hpp"
@@ -197,6 +199,101 @@ TEST(BrusselatorPdeBranch, FollowsTheClosedFormCurveInA) {
   EXPECT_EQ(br.points.back().lambda, 2.6);
   EXPECT_LT(e_mu, 1e-8);
   EXPECT_LT(e_om, 1e-8);
+}
+
+// A deliberately weak preconditioner for the 1D Brusselator: the 2 x 2 block Jacobi of A - sigma I
+// (the diffusion between points left out). Like the flow's block ILU on a change of free stream,
+// it is far off on the parameter columns: their residual sits at the boundary (x = A, y = B/A
+// there) and in the reaction terms, while their response is the change of the whole equilibrium.
+class BlockJacobi final : public ShiftedSolver {
+ public:
+  BlockJacobi(const Eigen::SparseMatrix<double>& a, std::complex<double> sigma) {
+    for (Eigen::Index i = 0; 2 * i < a.rows(); ++i) {
+      Eigen::Matrix2cd b;
+      b << a.coeff(2 * i, 2 * i) - sigma, a.coeff(2 * i, 2 * i + 1), a.coeff(2 * i + 1, 2 * i),
+          a.coeff(2 * i + 1, 2 * i + 1) - sigma;
+      inv_.push_back(b.inverse());
+    }
+  }
+  void solve(const double* r_re, const double* r_im, double* z_re, double* z_im) override {
+    for (std::size_t i = 0; i < inv_.size(); ++i) {
+      Eigen::Vector2cd r;
+      for (std::size_t c = 0; c < 2; ++c) r[static_cast<Eigen::Index>(c)] = {r_re[2 * i + c], r_im ? r_im[2 * i + c] : 0.0};
+      const Eigen::Vector2cd z = inv_[i] * r;
+      for (std::size_t c = 0; c < 2; ++c) {
+        z_re[2 * i + c] = z[static_cast<Eigen::Index>(c)].real();
+        z_im[2 * i + c] = z[static_cast<Eigen::Index>(c)].imag();
+      }
+    }
+  }
+
+ private:
+  std::vector<Eigen::Matrix2cd> inv_;
+};
+
+class JacobiBrusselator : public Brusselator {
+ public:
+  using Brusselator::Brusselator;
+  std::unique_ptr<ShiftedSolver> shifted_solver(const double* w, const std::vector<double>& p, std::complex<double> sigma,
+                                                JacobianLevel) const override {
+    return std::make_unique<BlockJacobi>(jacobian(w, p), sigma);
+  }
+};
+
+// HopfOptions::equilibrium_direction: with the equilibrium's exact dw/dA and dw/dB (x = A, y = B/A
+// at every point) the weak preconditioner's parameter columns become exact in the equilibrium
+// rows. The same curve (the closed form to 1e-8) either way, from the same start with the same
+// steps (GMRES(30)); the linear iterations show the columns' repair.
+TEST(BrusselatorPdeBranch, TheEquilibriumDirectionMendsAWeakPreconditionersParameterColumns) {
+  BrusselatorConfig c;
+  c.n_interior = 20;
+  const Brusselator exact(c);
+  const JacobiBrusselator sys(c);
+  const double a0 = 2.0;
+  const auto [b_star, om_star] = exact.hopf_in_b(a0);
+  const std::vector<double> p{a0, b_star - 0.1};
+  const std::vector<double> w0 = exact.equilibrium(p);
+  const auto cp = find_critical_pair(exact, w0.data(), p, {om_star});
+  ASSERT_TRUE(cp.found) << cp.message;
+  HopfOptions h;
+  h.k_mu = 1;
+  h.form = HopfForm::Full;
+  h.newton = tight_newton();
+  const HopfResult start = solve_hopf(exact, p, make_hopf_guess(cp.critical, w0, p[1]), h);
+  ASSERT_TRUE(start.converged) << start.message;
+  long iterations[2] = {0, 0};
+  for (int with = 0; with < 2; ++with) {
+    ContinuationOptions o = brusselator_options(ContinuationMethod::PseudoArclength);
+    o.lambda_end = 2.4;
+    o.ds0 = o.ds_max = 0.05;
+    o.target_newton_steps = 1000;  // no step adaptation: the same steps both ways
+    if (with == 1) {
+      o.hopf.equilibrium_direction = [](const std::vector<double>&, const std::vector<double>& pp, std::size_t k,
+                                        std::vector<double>& dw) {
+        for (std::size_t i = 0; 2 * i < dw.size(); ++i) {
+          dw[2 * i] = k == 0 ? 1.0 : 0.0;
+          dw[2 * i + 1] = k == 0 ? -pp[1] / (pp[0] * pp[0]) : 1.0 / pp[0];
+        }
+        return true;
+      };
+    }
+    const HopfBranch br = trace_hopf_branch(sys, {a0, start.mu}, start, o);
+    double e_mu = 0.0, e_om = 0.0;
+    for (const auto& pt : br.points) {
+      const auto [b, om] = exact.hopf_in_b(pt.lambda);
+      e_mu = std::max(e_mu, std::abs(pt.mu - b) / b);
+      e_om = std::max(e_om, std::abs(pt.omega - om) / om);
+      iterations[with] += pt.linear_iterations;
+    }
+    report(with ? "Brusselator PDE, block Jacobi, with dw/dp" : "Brusselator PDE, block Jacobi", br, e_mu, e_om);
+    std::cout << "  linear iterations " << iterations[with] << "\n";
+    ASSERT_TRUE(br.completed) << br.message;
+    EXPECT_EQ(br.points.back().lambda, 2.4);
+    EXPECT_LT(e_mu, 1e-8);
+    EXPECT_LT(e_om, 1e-8);
+  }
+  // Measured: 1004 GMRES iterations (21 Newton steps) without, 851 (20) with.
+  EXPECT_LT(static_cast<double>(iterations[1]), 0.9 * static_cast<double>(iterations[0]));
 }
 
 HopfResult circle_start(const CircleNormalForm& sys, HopfForm form, double lambda) {

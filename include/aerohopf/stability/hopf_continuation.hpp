@@ -31,6 +31,15 @@ enum class ContinuationMethod {
 using EquilibriumSolver =
     std::function<bool(std::vector<double>& w, const std::vector<double>& p, int step, std::string& why)>;
 
+/// Moves w, the predictor's equilibrium part, to the equilibrium at the predictor's parameters p,
+/// or near it; false with the reason in why when it fails. w is the blend sum_i c_i w(lambda_i)
+/// of the branch points' equilibria, given as the pairs (lambda_i, c_i) (sum c_i = 1), e.g. to
+/// move what depends on lambda exactly (the free stream in every cell) before an iterative solve.
+/// For ContinuationMethod::PseudoArclength (ContinuationOptions::predict_equilibrium).
+using PredictorEquilibrium =
+    std::function<bool(std::vector<double>& w, const std::vector<std::pair<double, double>>& blend,
+                       const std::vector<double>& p, std::string& why)>;
+
 /// One converged Hopf point of the branch. P = P1 + i P2 is normalised by the q of its corrector
 /// (the previous point's, see ContinuationOptions): q^T P1 = 0, q^T P2 = 1.
 struct HopfBranchPoint {
@@ -70,6 +79,12 @@ struct ContinuationOptions {
   /// Sequenced: the equilibrium solver, and the GMRES tolerance of its tangents dw/dp.
   EquilibriumSolver equilibrium;
   double tangent_tol = 1e-4;  ///< a Newton matrix column: 1e-4 costs a digit per step at most
+  /// PseudoArclength: re-solves the predictor's equilibrium before each corrector, which starts from
+  /// the result where that has the smaller residual. Empty: the predictor as it is. A Newton
+  /// corrector on the whole system cannot follow a large change of the equilibrium from a distant
+  /// guess (AGARD coarse at 1 deg, the flow's change from M 0.60 to 0.62: the first step's GMRES
+  /// took the residual from 0.292 to 0.290 in 150 iterations); a steady solver's pseudo-time can.
+  PredictorEquilibrium predict_equilibrium;
   /// Called after every failed corrector (progress output on long traces), the tries to step over
   /// a corner included, so it can be called more often than HopfBranch::step_cuts counts: the step
   /// tried, the point it started from, the seconds the corrector took, and why it failed.

@@ -4,6 +4,7 @@
 // reduced form [P1, P2, mu, omega] (w0 fixed, an equilibrium for every mu) or the full form
 // [w, P1, P2, mu, omega]; mu = p[k_mu].
 #include <string>
+#include <functional>
 #include <vector>
 
 #include "aerohopf/stability/dynamical_system.hpp"
@@ -43,6 +44,16 @@ struct HopfOptions {
   JacobianLevel retry_level = JacobianLevel::Exact;
   double equilibrium_tol = 1e-8;  ///< reduced form: ||R(w0, mu)||_inf allowed at the start and the end
   double min_omega = 1e-8;        ///< |omega| below this is a real eigenvalue (a fold), not a Hopf point
+  /// The full form: an approximation of the equilibrium's dw/dp_k at (w, p), written to dw (the
+  /// state's length); false: none. The preconditioner's parameter columns (the Hopf operator's mu
+  /// column, a continuation's border column) then solve for the remainder only, R_p + A dw, and
+  /// add dw back. Where p_k changes a boundary condition (the Mach number: the free stream),
+  /// A^{-1} R_p by the block ILU alone is far off: the operator is nearly singular on the uniform
+  /// offset that makes most of dw/dp (flow::shift_state), the ILU is not (AGARD coarse at 1 deg:
+  /// the continuation's tangent from it had a residual of 8.9e2, the last point itself 0.29).
+  /// Empty: A^{-1} R_p.
+  std::function<bool(const std::vector<double>& w, const std::vector<double>& p, std::size_t k, std::vector<double>& dw)>
+      equilibrium_direction;
 };
 
 struct HopfResult {
