@@ -168,31 +168,43 @@ TEST(BrusselatorBranchSequenced, NeedsNoMoreNewtonStepsThanTheCoupledCorrector) 
 
 // The 1D reaction-diffusion Brusselator (20 interior points, 40 states): the Hopf point of mode 1
 // in B, B* = 1 + A^2 - (d1 + d2) l_1, traced in A with the moving equilibrium, Krylov on 84 unknowns.
+// The largest relative errors of the branch's mu and omega against the PDE's closed-form curve.
+Errors brusselator_pde_errors(const Brusselator& sys, const HopfBranch& br) {
+  Errors e;
+  for (const auto& pt : br.points) {
+    const auto [b, om] = sys.hopf_in_b(pt.lambda);
+    e.mu = std::max(e.mu, std::abs(pt.mu - b) / b);
+    e.omega = std::max(e.omega, std::abs(pt.omega - om) / om);
+  }
+  return e;
+}
+
+// The PDE's Hopf point in B at A = a0 (the full form), from its critical pair at B* - 0.1.
+HopfResult brusselator_pde_start(const Brusselator& sys, double a0) {
+  const auto [b_star, om_star] = sys.hopf_in_b(a0);
+  const std::vector<double> p{a0, b_star - 0.1};
+  const std::vector<double> w0 = sys.equilibrium(p);
+  const auto cp = find_critical_pair(sys, w0.data(), p, {om_star});
+  if (!cp.found) throw Error("the critical pair: " + cp.message);
+  HopfOptions h;
+  h.k_mu = 1;
+  h.form = HopfForm::Full;
+  h.newton = tight_newton();
+  return solve_hopf(sys, p, make_hopf_guess(cp.critical, w0, p[1]), h);
+}
+
 TEST(BrusselatorPdeBranch, FollowsTheClosedFormCurveInA) {
   BrusselatorConfig c;
   c.n_interior = 20;
   const Brusselator sys(c);
   const double a0 = 2.0;
-  const auto [b_star, om_star] = sys.hopf_in_b(a0);
-  const std::vector<double> p{a0, b_star - 0.1};
-  const std::vector<double> w0 = sys.equilibrium(p);
-  const auto cp = find_critical_pair(sys, w0.data(), p, {om_star});
-  ASSERT_TRUE(cp.found) << cp.message;
-  HopfOptions h;
-  h.k_mu = 1;
-  h.form = HopfForm::Full;
-  h.newton = tight_newton();
-  const HopfResult start = solve_hopf(sys, p, make_hopf_guess(cp.critical, w0, p[1]), h);
+  const HopfResult start = brusselator_pde_start(sys, a0);
   ASSERT_TRUE(start.converged) << start.message;
   ContinuationOptions o = brusselator_options(ContinuationMethod::PseudoArclength);
   o.lambda_end = 2.6;
   const HopfBranch br = trace_hopf_branch(sys, {a0, start.mu}, start, o);
-  double e_mu = 0.0, e_om = 0.0;
-  for (const auto& pt : br.points) {
-    const auto [b, om] = sys.hopf_in_b(pt.lambda);
-    e_mu = std::max(e_mu, std::abs(pt.mu - b) / b);
-    e_om = std::max(e_om, std::abs(pt.omega - om) / om);
-  }
+  const Errors e = brusselator_pde_errors(sys, br);
+  const double e_mu = e.mu, e_om = e.omega;
   report("Brusselator PDE, pseudo-arclength", br, e_mu, e_om);
   ASSERT_TRUE(br.completed) << br.message;
   EXPECT_GE(br.points.size(), 5u);
@@ -250,16 +262,7 @@ TEST(BrusselatorPdeBranch, TheEquilibriumDirectionMendsAWeakPreconditionersParam
   const Brusselator exact(c);
   const JacobiBrusselator sys(c);
   const double a0 = 2.0;
-  const auto [b_star, om_star] = exact.hopf_in_b(a0);
-  const std::vector<double> p{a0, b_star - 0.1};
-  const std::vector<double> w0 = exact.equilibrium(p);
-  const auto cp = find_critical_pair(exact, w0.data(), p, {om_star});
-  ASSERT_TRUE(cp.found) << cp.message;
-  HopfOptions h;
-  h.k_mu = 1;
-  h.form = HopfForm::Full;
-  h.newton = tight_newton();
-  const HopfResult start = solve_hopf(exact, p, make_hopf_guess(cp.critical, w0, p[1]), h);
+  const HopfResult start = brusselator_pde_start(exact, a0);  // by the exact LU
   ASSERT_TRUE(start.converged) << start.message;
   long iterations[2] = {0, 0};
   for (int with = 0; with < 2; ++with) {
@@ -278,13 +281,9 @@ TEST(BrusselatorPdeBranch, TheEquilibriumDirectionMendsAWeakPreconditionersParam
       };
     }
     const HopfBranch br = trace_hopf_branch(sys, {a0, start.mu}, start, o);
-    double e_mu = 0.0, e_om = 0.0;
-    for (const auto& pt : br.points) {
-      const auto [b, om] = exact.hopf_in_b(pt.lambda);
-      e_mu = std::max(e_mu, std::abs(pt.mu - b) / b);
-      e_om = std::max(e_om, std::abs(pt.omega - om) / om);
-      iterations[with] += pt.linear_iterations;
-    }
+    const Errors e = brusselator_pde_errors(exact, br);
+    const double e_mu = e.mu, e_om = e.omega;
+    for (const auto& pt : br.points) iterations[with] += pt.linear_iterations;
     report(with ? "Brusselator PDE, block Jacobi, with dw/dp" : "Brusselator PDE, block Jacobi", br, e_mu, e_om);
     std::cout << "  linear iterations " << iterations[with] << "\n";
     ASSERT_TRUE(br.completed) << br.message;
