@@ -668,6 +668,7 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
       const flow::SteadyResult st = flow::solve_steady(flow, wf, warm, {});
       if (!st.converged) {
         why = fmt::format("the predictor's flow at M {:.6f}: {}", pp[2], st.message);
+        spdlog::warn("trace: {}; the corrector starts from the predictor as it is", why);
         return false;
       }
       spdlog::debug("trace: the predictor's flow at M {:.6f}: {:.1f} orders in {} steps ({:.1f} s)", pp[2],

@@ -1,4 +1,3 @@
-#include <limits>
 // Hopf-branch continuation. The corrector is Newton-Krylov (KINSOL) on the extended system
 // F(x) = [R_A(u; p_b); a^T (x - x_ref)] with x = (u, p_b): u the HopfOperator unknown with one of
 // (mu, lambda) in its parameter slot, p_b the other, and a the arclength (or a natural, lambda =
