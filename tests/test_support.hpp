@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace aerohopf::testing {
 
@@ -31,6 +32,21 @@ inline std::string read_file(const std::string& path) {
 inline void write_file(const std::string& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << bytes;
+}
+
+/// A CSV file's rows (the header first), split at every comma.
+inline std::vector<std::vector<std::string>> read_csv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(read_file(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> r;
+    std::string cell;
+    std::istringstream ls(line);
+    while (std::getline(ls, cell, ',')) r.push_back(cell);
+    rows.push_back(r);
+  }
+  return rows;
 }
 
 /// Runs the aerohopf CLI with `args`, capturing stderr+stdout into `output`; returns exit code.

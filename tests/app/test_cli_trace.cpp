@@ -29,19 +29,7 @@ const std::string kCase = source_path("examples/agard445/agard445.toml") +
                           " --set trace.mach_end=0.98 --set trace.mach_step=0.02 --set trace.min_step=0.02"
                           " --set trace.max_step=0.02";
 
-std::vector<std::vector<std::string>> csv(const std::string& path) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(read_file(path));
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> r;
-    std::string cell;
-    std::istringstream ls(line);
-    while (std::getline(ls, cell, ',')) r.push_back(cell);
-    rows.push_back(r);
-  }
-  return rows;
-}
+std::vector<std::vector<std::string>> csv(const std::string& path) { return aerohopf::testing::read_csv(path); }
 
 std::size_t checkpoint_rows(const std::string& dir) {
   std::ifstream in(dir + "/checkpoint/trace.json");
