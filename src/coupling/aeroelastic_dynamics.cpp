@@ -27,7 +27,7 @@ class CoupledBlockPreconditioner : public stability::ShiftedSolver {
     {
       flow::FloatBlockMatrix A(flow::jacobian_pattern(sys.flow(), 1));
       sys.flow_jacobian(w, 1, A);
-      flow_ = std::make_unique<FlowShiftedIlu>(std::move(A), sigma);
+      flow_ = std::make_unique<FlowShiftedIlu>(std::move(A), sigma, sys.flow());
     }
     Eigen::MatrixXd own_afs, own_dqds;
     if (afs == nullptr || dqds == nullptr) sys.structure_derivatives(w, &own_afs, &own_dqds);

@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "aerohopf/core/error.hpp"
+#include "aerohopf/flow/euler_system.hpp"
 #include "aerohopf/flow/jacobian.hpp"
 #include "aerohopf/linalg/block_ilu.hpp"
 
@@ -22,13 +24,19 @@ class FlowShiftedIlu {
   /// From the first-order Jacobian in double or float (the factors are float either way); a
   /// float Jacobian passed as an rvalue is factored in its own storage, which it gives up (no
   /// copy of the Jacobian at any time).
+  /// A singular pivot is reported with its cell of `flow`.
   template <class M>
-  FlowShiftedIlu(M&& A, Complex sigma) : complex_(sigma.imag() != 0.0) {
-    if (!complex_) {
-      real_.factor_shifted(std::forward<M>(A), static_cast<float>(sigma.real()));
-      return;
+  FlowShiftedIlu(M&& A, Complex sigma, const flow::EulerSystem& flow) : complex_(sigma.imag() != 0.0) {
+    try {
+      if (!complex_) {
+        real_.factor_shifted(std::forward<M>(A), static_cast<float>(sigma.real()));
+        return;
+      }
+      complex_ilu_.factor(std::forward<M>(A), sigma);
+    } catch (const linalg::SingularPivot& e) {
+      fail("{} (A - ({:.6g} + {:.6g}i) I, the first-order flow Jacobian, at {})", e.what(), sigma.real(), sigma.imag(),
+           flow.cell_name(static_cast<std::size_t>(e.row())));
     }
-    complex_ilu_.factor(std::forward<M>(A), sigma);
   }
 
   void solve(const double* r_re, const double* r_im, double* z_re, double* z_im) const {

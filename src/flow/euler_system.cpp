@@ -87,15 +87,17 @@ std::pair<int, grid::Ijk> EulerSystem::locate(std::size_t cell) const {
   return {b, {i, static_cast<int>(r % nc[1]), static_cast<int>(r / nc[1])}};
 }
 
+std::string EulerSystem::cell_name(std::size_t cell) const {
+  const auto [b, ijk] = locate(cell);
+  return fmt::format("block {} '{}' cell (i, j, k) = {}", b + 1, grid_.blocks[b].name(), grid::to_string(ijk));
+}
+
 void EulerSystem::check_physical(const double* w) const {
   for (std::size_t c = 0; c < n_cells(); ++c) {
     const Cons<double> U = load(w + kNumVars * c);
     const double p = pressure(U);
-    if (!(U[0] > 0.0) || !(p > 0.0) || !std::isfinite(U[4])) {
-      const auto [b, ijk] = locate(c);
-      fail("non-physical flow state in block {} '{}' cell (i, j, k) = {}: density {:.4g}, pressure {:.4g}", b + 1,
-           grid_.blocks[b].name(), grid::to_string(ijk), U[0], p);
-    }
+    if (!(U[0] > 0.0) || !(p > 0.0) || !std::isfinite(U[4]))
+      fail("non-physical flow state in {}: density {:.4g}, pressure {:.4g}", cell_name(c), U[0], p);
   }
 }
 

@@ -217,24 +217,28 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
       res.jacobian_s += t.seconds();
       t.reset();
     };
-    if (keep_a1) {
-      // A1 is also the operator; M is formed in place for the factorisation and undone afterwards.
-      update(A1, opts.jacobian_interval);
-      shift_in_place(A1);
-      ilu.factor(A1);
-      shift_in_place(A1);  // -(S - A1) + S = A1 again
-    } else if (opts.preconditioner_interval > 1) {
-      // Near convergence the Jacobian hardly moves (a trace's warm start, AGARD coarse: 0.5 s an
-      // assembly, a third of a step).
-      update(P, opts.preconditioner_interval);
-      ilu.factor_diagonal_minus(P, shift);
-    } else {
-      // The preconditioner is factorised in the Jacobian's own storage: one block matrix in
-      // memory, not two (the Jacobian is assembled afresh every step).
-      ilu.release();
-      update(P, 1);
-      shift_in_place(P);
-      ilu.factor(std::move(P));
+    try {
+      if (keep_a1) {
+        // A1 is also the operator; M is formed in place for the factorisation and undone afterwards.
+        update(A1, opts.jacobian_interval);
+        shift_in_place(A1);
+        ilu.factor(A1);
+        shift_in_place(A1);  // -(S - A1) + S = A1 again
+      } else if (opts.preconditioner_interval > 1) {
+        // Near convergence the Jacobian hardly moves (a trace's warm start, AGARD coarse: 0.5 s an
+        // assembly, a third of a step).
+        update(P, opts.preconditioner_interval);
+        ilu.factor_diagonal_minus(P, shift);
+      } else {
+        // The preconditioner is factorised in the Jacobian's own storage: one block matrix in
+        // memory, not two (the Jacobian is assembled afresh every step).
+        ilu.release();
+        update(P, 1);
+        shift_in_place(P);
+        ilu.factor(std::move(P));
+      }
+    } catch (const linalg::SingularPivot& e) {
+      fail("steady step {} (CFL {:.3g}): {}, at {}", step, cfl, e.what(), sys.cell_name(static_cast<std::size_t>(e.row())));
     }
     res.ilu_s += t.seconds();
     const bool exact_assembled = J2 && order == 2;

@@ -111,13 +111,14 @@ void BlockIlu0<B, T>::factor_in_storage(const std::vector<int>& row_ptr, const s
     Block& pivot = lu_[d];
     if (!all_finite(pivot)) {
       diag_.clear();
-      fail("BlockIlu0: pivot block of block row {} is not finite", i);
+      throw SingularPivot(fmt::format("BlockIlu0: pivot block of block row {} is not finite", i), i);
     }
     const Block saved = pivot;
     if (!invert_block<B>(pivot)) {
       diag_.clear();
-      fail("BlockIlu0: pivot block of block row {} is singular (max |entry| {:.3e})", i,
-           static_cast<double>(saved.cwiseAbs().maxCoeff()));
+      throw SingularPivot(fmt::format("BlockIlu0: pivot block of block row {} is singular (max |entry| {:.3e})", i,
+                                      static_cast<double>(saved.cwiseAbs().maxCoeff())),
+                          i);
     }
   }
 }
@@ -200,12 +201,13 @@ void ShiftedBlockDilu<B>::factor_in_storage(std::complex<double> sigma) {
     }
     if (!all_finite(d)) {
       fail_clear();
-      fail("ShiftedBlockDilu: pivot block of block row {} is not finite", i);
+      throw SingularPivot(fmt::format("ShiftedBlockDilu: pivot block of block row {} is not finite", i), i);
     }
     const double scale = d.cwiseAbs().maxCoeff();
     if (!invert_block<B>(d)) {
       fail_clear();
-      fail("ShiftedBlockDilu: pivot block of block row {} is singular (max |entry| {:.3e})", i, scale);
+      throw SingularPivot(
+          fmt::format("ShiftedBlockDilu: pivot block of block row {} is singular (max |entry| {:.3e})", i, scale), i);
     }
     blocks_[diag_[i]] = d.real().template cast<float>();
     pivot_im_[i] = d.imag().template cast<float>();

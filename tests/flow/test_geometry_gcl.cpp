@@ -80,6 +80,18 @@ TEST(MovingGeometry, FaceSweepAreaMatchesMetricAreaVector) {
   }
 }
 
+TEST(CellName, NamesTheBlockAndItsCellOfAGlobalIndex) {
+  // The global numbering runs block by block, i fastest: the last cell of block 1 and the first of
+  // block 2 (the messages of a singular ILU pivot and a non-physical state use this).
+  const grid::MultiBlockGrid g = tiny_wing();
+  const EulerSystem sys(g, FlowOptions{});
+  const grid::Ijk n = g.blocks[0].n_cells();
+  const std::size_t last = static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[1] * n[2]) - 1;
+  EXPECT_EQ(sys.cell_name(last), "block 1 '" + g.blocks[0].name() + "' cell (i, j, k) = (" + std::to_string(n[0] - 1) +
+                                     ", " + std::to_string(n[1] - 1) + ", " + std::to_string(n[2] - 1) + ")");
+  EXPECT_EQ(sys.cell_name(last + 1), "block 2 '" + g.blocks[1].name() + "' cell (i, j, k) = (0, 0, 0)");
+}
+
 TEST(FreeStream, PreservedOnMovingDeformingMultiblockGrid) {
   // Walls and the root symmetry plane made far field (neither holds a uniform stream once the
   // grid deforms), the grid

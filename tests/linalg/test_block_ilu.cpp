@@ -134,6 +134,13 @@ TEST(BlockIlu0, SingularPivotThrowsNamingTheRow) {
   for (int idx = 0; idx < a.nnz_blocks(); ++idx) a.block_at(idx).setIdentity();
   const std::string msg = error_text([&] { BlockIlu0<2> ilu(a); });
   EXPECT_NE(msg.find("block row 1 is singular"), std::string::npos) << msg;
+  int row = -1;  // and the row itself, for a caller that can name it (a flow cell)
+  try {
+    BlockIlu0<2> ilu(a);
+  } catch (const SingularPivot& e) {
+    row = e.row();
+  }
+  EXPECT_EQ(row, 1);
 
   BlockSparseMatrix<2> d({{0}, {1}, {2}});
   d.block_at(0).setIdentity();

@@ -51,6 +51,8 @@ class EulerSystem {
 
   /// (block, i, j, k) of a global cell number.
   std::pair<int, grid::Ijk> locate(std::size_t cell) const;
+  /// "block b 'name' cell (i, j, k) = (i, j, k)" of a global cell number (1-based block).
+  std::string cell_name(std::size_t cell) const;
 
  private:
   void rebuild_geometry(const std::vector<std::vector<Vec3>>* velocities);

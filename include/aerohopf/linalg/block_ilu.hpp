@@ -9,9 +9,21 @@
 #include <utility>
 #include <vector>
 
+#include "aerohopf/core/error.hpp"
 #include "aerohopf/linalg/block_sparse.hpp"
 
 namespace aerohopf::linalg {
+
+/// A pivot block that is singular or not finite: the message names the block row, and row()
+/// gives it, for a caller that can say what the row is (a flow cell: flow::EulerSystem::cell_name).
+class SingularPivot : public Error {
+ public:
+  SingularPivot(const std::string& what, int row) : Error(what), row_(row) {}
+  int row() const { return row_; }
+
+ private:
+  int row_;
+};
 
 template <int B, class T = double>
 class BlockIlu0 {
@@ -25,7 +37,7 @@ class BlockIlu0 {
   explicit BlockIlu0(const Matrix& a) { factor(a); }
 
   /// L U ~= A on A's block pattern (no fill). Reuses storage when called again with a matrix of
-  /// the same size. Throws aerohopf::Error naming the block row if a pivot block is singular
+  /// the same size. Throws SingularPivot naming the block row if a pivot block is singular
   /// (relative to its own scale) or not finite.
   void factor(const Matrix& a);
   /// The same from a matrix of the other precision (its values are rounded or widened to T).
@@ -105,8 +117,8 @@ class ShiftedBlockDilu {
   using Matrix = BlockSparseMatrix<B, float>;
   using Block = typename Matrix::Block;
 
-  /// Throws aerohopf::Error naming the block row if a pivot is singular or not finite, or if the
-  /// pattern is not structurally symmetric.
+  /// Throws SingularPivot naming the block row if a pivot is singular or not finite, and
+  /// aerohopf::Error if the pattern is not structurally symmetric.
   template <class U>
   void factor(const BlockSparseMatrix<B, U>& a, std::complex<double> sigma);
   /// The same in a's own storage, which a gives up: no copy of the matrix exists at any time.
