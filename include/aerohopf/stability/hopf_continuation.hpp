@@ -80,7 +80,8 @@ struct ContinuationOptions {
   EquilibriumSolver equilibrium;
   double tangent_tol = 1e-4;  ///< a Newton matrix column: 1e-4 costs a digit per step at most
   /// PseudoArclength: re-solves the predictor's equilibrium before each corrector, which starts from
-  /// the result where that has the smaller residual. Empty: the predictor as it is. A Newton
+  /// the result (from the predictor as it is if the hook fails; the first step's predictor is then
+  /// the last point itself, not the tangent). Empty: the predictor as it is. A Newton
   /// corrector on the whole system cannot follow a large change of the equilibrium from a distant
   /// guess (AGARD coarse at 1 deg, the flow's change from M 0.60 to 0.62: the first step's GMRES
   /// took the residual from 0.292 to 0.290 in 150 iterations); a steady solver's pseudo-time can.

@@ -49,8 +49,9 @@ struct HopfOptions {
   /// column, a continuation's border column) then solve for the remainder only, R_p + A dw, and
   /// add dw back. Where p_k changes a boundary condition (the Mach number: the free stream),
   /// A^{-1} R_p by the block ILU alone is far off: the operator is nearly singular on the uniform
-  /// offset that makes most of dw/dp (flow::shift_state), the ILU is not (AGARD coarse at 1 deg:
-  /// the continuation's tangent from it had a residual of 8.9e2, the last point itself 0.29).
+  /// offset that makes most of dw/dp (flow::shift_state), the ILU is not (AGARD coarse at 1 deg,
+  /// the trace's secant correctors, M the Hopf operator's parameter: GMRES took the residual from
+  /// 0.068 to 0.073 in 150 iterations without it, and the corrector converged in 6 steps with it).
   /// Empty: A^{-1} R_p.
   std::function<bool(const std::vector<double>& w, const std::vector<double>& p, std::size_t k, std::vector<double>& dw)>
       equilibrium_direction;
