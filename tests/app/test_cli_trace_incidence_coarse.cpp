@@ -3,8 +3,8 @@
 // its predictor's flow re-solved, and before the preconditioner's Mach columns took the change of
 // free stream, the first corrector failed and the cut steps reached only M 0.6065 in 25 minutes.
 // Checks: no step is cut, the trace passes M 0.635, and its last point is the Hopf point that
-// `hopf` finds from scratch at that Mach number (the full form from its own p-k start and static
-// equilibrium): two routes to one point.
+// `hopf` finds from scratch at that Mach number and speed (the full form from its own p-k start
+// and static equilibrium): two routes to one point.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -41,7 +41,13 @@ TEST(CliTraceIncidence, CoarseArclengthTraceStepsWithoutCutsAndMatchesAFreshHopf
   const std::vector<std::string>& last = rows.back();
   EXPECT_GT(std::stod(last[col("mach")]), 0.635);
   const std::string hdir = scratch_dir("cli_trace_incidence_coarse_hopf");
-  ASSERT_EQ(run_cli("hopf " + c + " --out " + hdir + " --set flow.mach=" + last[col("mach")], &out), 0) << out;
+  // At the trace's own speed: the trace takes U_inf = a(M) M from the tunnel's table, `hopf` the
+  // case's aeroelastic.speed_m_s (231.37 m/s, M 0.678's), which at M 0.641 moves the point by 0.37 %.
+  ASSERT_EQ(run_cli("hopf " + c + " --out " + hdir + " --set flow.mach=" + last[col("mach")] +
+                        " --set aeroelastic.speed_m_s=" + last[col("U_inf")],
+                    &out),
+            0)
+      << out;
   std::ifstream in(hdir + "/hopf.json");
   const nlohmann::json h = nlohmann::json::parse(in);
   const double fsi = std::stod(last[col("fsi")]), fr = std::stod(last[col("freq_ratio")]);
