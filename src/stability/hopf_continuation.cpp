@@ -185,8 +185,7 @@ class Extended {
   std::size_t n_;
   std::vector<double> p_;  // the parameters, p_border's as at construction
   std::size_t n_state_;
-  std::function<bool(const std::vector<double>&, const std::vector<double>&, std::size_t, std::vector<double>&)>
-      direction_;  // HopfOptions::equilibrium_direction, for the full form
+  EquilibriumDirection direction_;  // HopfOptions::equilibrium_direction, for the full form
   std::vector<double> a_, xref_, col_, col_x_, zc_, t_, f_, extra_;
   double denom_ = 0.0;
 };
@@ -233,26 +232,14 @@ void Extended::setup(const double* x) {
   }
 }
 
-// zc = M^{-1} col, or with HopfOptions::equilibrium_direction's d = dw/dp_border (the full form):
-// -d + M^{-1} (col + R_A' d), R_A' d ~ -col.
+// zc = M^{-1} col (detail::solve_parameter_column, with the full form's equilibrium direction).
 void Extended::border_solve(const double* x) {
-  std::vector<double> d;
-  if (direction_) {
-    std::vector<double> p = p_, w(x, x + n_state_);
-    p[roles_.k_border] = x[n_];
-    d.assign(n_state_, 0.0);
-    if (!direction_(w, p, roles_.k_border, d)) d.clear();
-  }
-  if (d.empty()) {
-    op_.precondition(col_.data(), zc_.data());
-    return;
-  }
-  d.resize(n_, 0.0);  // the eigenvector rows and (mu, omega) do not move
-  std::vector<double> jd(n_), rest(n_);
-  op_.jacobian_times(x, d.data(), jd.data());
-  for (std::size_t i = 0; i < n_; ++i) rest[i] = col_[i] + jd[i];
-  op_.precondition(rest.data(), zc_.data());
-  for (std::size_t i = 0; i < n_; ++i) zc_[i] -= d[i];
+  std::vector<double> p = p_;
+  p[roles_.k_border] = x[n_];
+  detail::solve_parameter_column(
+      direction_, x, n_state_, p, roles_.k_border, n_, col_.data(), zc_.data(),
+      [&](const double* v, double* out) { op_.jacobian_times(x, v, out); },
+      [&](const double* r, double* z) { op_.precondition(r, z); });
 }
 
 // z = [M, col; a_u^T, a_b]^{-1} r by block elimination with z_c = M^{-1} col.
@@ -590,7 +577,7 @@ class Tracer {
   /// The corrector from pred with the constraint weight^T (x - x_pred) = 0.
   Outcome corrector(const Point& pred, const std::vector<double>& q, Roles r, const Coords& weight);
   Point tangent_predictor(const std::vector<double>& q, double dl);
-  Point first_predictor(const std::vector<double>& q, double dl, bool tangent);
+  Point last_point_at(const std::vector<double>& q, double dl) const;
   Point settle(const Point& pred, const std::vector<std::pair<double, double>>& blend);
   bool settles() const { return o_.predict_equilibrium && o_.method == ContinuationMethod::PseudoArclength; }
   Point land(const Point& last, const Point& next, Roles roles);
@@ -644,17 +631,11 @@ Point Tracer::tangent_predictor(const std::vector<double>& q, double dl) {
   return ex.unpack(x);
 }
 
-// The first step's predictor (no secant yet): the tangent predictor, or (tangent false, or if that
-// fails) the last point itself at lambda + dl.
-Point Tracer::first_predictor(const std::vector<double>& q, double dl, bool tangent) {
+// The last point itself at lambda + dl.
+Point Tracer::last_point_at(const std::vector<double>& q, double dl) const {
   Point still = br_.points.back();
   normalise(q, still);
   still.lambda += dl;
-  if (!tangent) return still;
-  try {
-    return tangent_predictor(q, dl);
-  } catch (const Error&) {  // keep the last point
-  }
   return still;
 }
 
@@ -724,8 +705,14 @@ Outcome Tracer::first_arclength_step(double ds) {
     // With the equilibrium re-solved, from the last point itself, not from the tangent: that comes
     // from the bordered preconditioner, not an exact solve, and can be far worse than no
     // predictor (AGARD coarse at 1 deg, M 0.60 -> 0.62: a residual of 8.9e2 against 0.29).
-    const Point pred =
-        settles() ? settle(first_predictor(q, dl, false), {{last.lambda, 1.0}}) : first_predictor(q, dl, true);
+    const auto tangent_or_last = [&] {
+      try {
+        return tangent_predictor(q, dl);
+      } catch (const Error&) {
+        return last_point_at(q, dl);
+      }
+    };
+    const Point pred = settles() ? settle(last_point_at(q, dl), {{last.lambda, 1.0}}) : tangent_or_last();
     step_roles_ = roles(false);
     return corrector(pred, q, step_roles_, {1.0 / s_[0], 0.0, 0.0});
   } catch (const Error& e) {

@@ -32,6 +32,27 @@ double rms(const double* v, std::size_t n) {
 
 }  // namespace
 
+void solve_parameter_column(const EquilibriumDirection& direction, const double* w, std::size_t n_state,
+                            const std::vector<double>& p, std::size_t k, std::size_t n, const double* c, double* z,
+                            const std::function<void(const double*, double*)>& J,
+                            const std::function<void(const double*, double*)>& M) {
+  std::vector<double> d;
+  if (direction) {
+    d.assign(n_state, 0.0);
+    if (!direction(std::vector<double>(w, w + n_state), p, k, d)) d.clear();
+  }
+  if (d.empty()) {
+    M(c, z);
+    return;
+  }
+  d.resize(n, 0.0);
+  std::vector<double> rest(n);
+  J(d.data(), rest.data());
+  for (std::size_t i = 0; i < n; ++i) rest[i] += c[i];
+  M(rest.data(), z);
+  for (std::size_t i = 0; i < n; ++i) z[i] -= d[i];
+}
+
 HopfOperator::HopfOperator(const DynamicalSystem& sys, std::vector<double> p, const HopfGuess& g, const HopfOptions& o,
                            JacobianLevel level, bool borrow)
     : sys_(sys), p_(std::move(p)), q_store_(borrow ? std::vector<double>() : g.q),
@@ -167,24 +188,13 @@ void HopfOperator::jacobian_times(const double* u, const double* v, double* jv) 
   jv[off_p1_ + 2 * n_ + 1] = dot(q_, vy);
 }
 
-// dw_mu = A^{-1} R_mu by the shifted solver, or with HopfOptions::equilibrium_direction's
-// d = dw/dmu (A d ~ -R_mu): -d + A^{-1} (R_mu + A d).
+// dw_mu = A^{-1} R_mu by the shifted solver (solve_parameter_column).
 void HopfOperator::mu_column_solve(const State& s) {
-  std::fill(im_.begin(), im_.end(), 0.0);
-  std::vector<double> d;
-  if (direction_) {
-    d.assign(n_, 0.0);
-    if (!direction_(std::vector<double>(s.w, s.w + n_), p_, k_, d)) d.clear();
-  }
-  if (d.empty()) {
-    a0_->solve(r_mu_.data(), im_.data(), dw_mu_.data(), zi_.data());
-    return;
-  }
-  std::vector<double> rest(n_);
-  sys_.jacobian_times(s.w, p_, d.data(), rest.data());
-  for (std::size_t i = 0; i < n_; ++i) rest[i] += r_mu_[i];
-  a0_->solve(rest.data(), im_.data(), dw_mu_.data(), zi_.data());
-  for (std::size_t i = 0; i < n_; ++i) dw_mu_[i] -= d[i];
+  std::fill(im_.begin(), im_.end(), 0.0);  // the real right-hand sides' imaginary part
+  solve_parameter_column(
+      direction_, s.w, n_, p_, k_, n_, r_mu_.data(), dw_mu_.data(),
+      [&](const double* v, double* out) { sys_.jacobian_times(s.w, p_, v, out); },
+      [&](const double* r, double* z) { a0_->solve(r, im_.data(), z, zi_.data()); });
 }
 
 void HopfOperator::setup(const double* u) {

@@ -4,12 +4,21 @@
 // mu, omega]. Not installed: only solve_hopf uses it.
 #include <complex>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
 #include "aerohopf/stability/hopf_system.hpp"
 
 namespace aerohopf::stability::detail {
+
+/// z ~ J^{-1} c for a parameter column c = dR/dp_k: M^{-1} c, or with d ~ dw/dp_k from `direction`
+/// (at w, p; J d ~ -c) -d + M^{-1} (c + J d), exact along d whatever the approximate inverse M is.
+/// d has n_state entries (the state's), zero-padded to the n of J and M.
+void solve_parameter_column(const EquilibriumDirection& direction, const double* w, std::size_t n_state,
+                            const std::vector<double>& p, std::size_t k, std::size_t n, const double* c, double* z,
+                            const std::function<void(const double*, double*)>& J,
+                            const std::function<void(const double*, double*)>& M);
 
 class HopfOperator {
  public:
@@ -73,7 +82,7 @@ class HopfOperator {
   std::size_t k_, n_, off_p1_;
   bool full_;
   JacobianLevel level_;
-  decltype(HopfOptions::equilibrium_direction) direction_;  ///< full form: for the mu column
+  EquilibriumDirection direction_;  ///< full form: for the mu column
   // Memory: the reduced form keeps 8 vectors of n (the two (AP)_mu, the two bordering columns as
   // real and imaginary parts, two scratch) plus q and w0 unless borrowed; the full form 6 more, and
   // 3 for d_ap_dw's scratch once it is used (full form, state_derivative).

@@ -18,6 +18,7 @@
 #include "test_support.hpp"
 
 using aerohopf::testing::read_file;
+using aerohopf::testing::read_csv;
 using aerohopf::testing::run_cli;
 using aerohopf::testing::scratch_dir;
 using aerohopf::testing::source_path;
@@ -29,7 +30,6 @@ const std::string kCase = source_path("examples/agard445/agard445.toml") +
                           " --set trace.mach_end=0.98 --set trace.mach_step=0.02 --set trace.min_step=0.02"
                           " --set trace.max_step=0.02";
 
-std::vector<std::vector<std::string>> csv(const std::string& path) { return aerohopf::testing::read_csv(path); }
 
 std::size_t checkpoint_rows(const std::string& dir) {
   std::ifstream in(dir + "/checkpoint/trace.json");
@@ -47,7 +47,7 @@ TEST(CliTrace, TinyAgardTraceMatchesAFreshHopfPointAndResumesAfterAKill) {
   const std::string a = scratch_dir("cli_trace"), b = scratch_dir("cli_trace_killed"), h = scratch_dir("cli_trace_hopf");
   std::string out;
   ASSERT_EQ(run_cli("trace " + kCase + " --out " + a, &out), 0) << out;
-  const auto rows = csv(a + "/boundary.csv");
+  const auto rows = read_csv(a + "/boundary.csv");
   ASSERT_EQ(rows.size(), 6u);  // header + M 0.90, 0.92, 0.94, 0.96, 0.98
   const std::vector<std::string> want{"mach", "mu", "rho_inf", "U_inf", "fsi", "freq_ratio", "omega", "k",
                                       "newton_steps", "linear_iterations", "wall_s"};
@@ -71,7 +71,7 @@ TEST(CliTrace, TinyAgardTraceMatchesAFreshHopfPointAndResumesAfterAKill) {
                     " --out " + s, &out),
             0)
       << out;
-  const auto seq = csv(s + "/boundary.csv");
+  const auto seq = read_csv(s + "/boundary.csv");
   ASSERT_GE(seq.size(), 4u);  // header, M 0.90, at least one point between, M 0.94
   EXPECT_EQ(std::stod(seq.back()[0]), 0.94);
   const double fsi_seq = std::stod(seq.back()[4]), fsi_nat = std::stod(rows[3][4]);
@@ -96,7 +96,7 @@ TEST(CliTrace, TinyAgardTraceMatchesAFreshHopfPointAndResumesAfterAKill) {
   ASSERT_LT(done, 5u) << "the trace finished before it could be killed";
   ASSERT_EQ(run_cli("trace " + kCase + " --out " + b + " --resume", &out), 0) << out;
   EXPECT_NE(out.find("resuming after"), std::string::npos) << out;
-  const auto resumed = csv(b + "/boundary.csv");
+  const auto resumed = read_csv(b + "/boundary.csv");
   ASSERT_EQ(resumed.size(), rows.size());
   const std::size_t wall = static_cast<std::size_t>(std::find(rows[0].begin(), rows[0].end(), "wall_s") - rows[0].begin());
   for (std::size_t r = 0; r < rows.size(); ++r)
@@ -140,7 +140,7 @@ TEST_P(CliTraceIsogai, ArclengthPointsAreHopfPointsOfTheReducedForm) {
                     &out),
             0)  // stopping at max_points before mach_end is not an error
       << out;
-  const auto rows = csv(dir + "/boundary.csv");
+  const auto rows = read_csv(dir + "/boundary.csv");
   ASSERT_EQ(rows.size(), 5u) << out;  // header and 4 points
   const auto col = [&](const std::string& name) {
     const auto it = std::find(rows[0].begin(), rows[0].end(), name);
@@ -178,7 +178,7 @@ TEST(CliTrace, IncidenceSequencedAndCoupledArclengthReachTheSamePoint) {
   for (const char* method : {"arclength", "sequenced"}) {
     const std::string dir = scratch_dir(std::string("cli_trace_incidence_") + method);
     ASSERT_EQ(run_cli(c + method + " --out " + dir, &out), 0) << out;
-    rows.push_back(csv(dir + "/boundary.csv"));
+    rows.push_back(read_csv(dir + "/boundary.csv"));
     ASSERT_EQ(rows.back().size(), 3u) << out;  // header and 2 points
   }
   const auto& a = rows[0][2];

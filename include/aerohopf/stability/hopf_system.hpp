@@ -27,6 +27,11 @@ struct HopfGuess {
 /// so q^T P1 = 0 and q^T P2 = 1 hold exactly; omega = Im lambda.
 HopfGuess make_hopf_guess(const RitzPair& pair, std::vector<double> w, double mu);
 
+/// An approximation of the equilibrium's dw/dp_k at (w, p), written to dw (the state's length);
+/// false: none (HopfOptions::equilibrium_direction).
+using EquilibriumDirection =
+    std::function<bool(const std::vector<double>& w, const std::vector<double>& p, std::size_t k, std::vector<double>& dw)>;
+
 struct HopfOptions {
   HopfForm form = HopfForm::Reduced;
   std::size_t k_mu = 0;   ///< which parameter is mu
@@ -44,8 +49,7 @@ struct HopfOptions {
   JacobianLevel retry_level = JacobianLevel::Exact;
   double equilibrium_tol = 1e-8;  ///< reduced form: ||R(w0, mu)||_inf allowed at the start and the end
   double min_omega = 1e-8;        ///< |omega| below this is a real eigenvalue (a fold), not a Hopf point
-  /// The full form: an approximation of the equilibrium's dw/dp_k at (w, p), written to dw (the
-  /// state's length); false: none. The preconditioner's parameter columns (the Hopf operator's mu
+  /// The full form: an approximation of the equilibrium's dw/dp_k (EquilibriumDirection). The preconditioner's parameter columns (the Hopf operator's mu
   /// column, a continuation's border column) then solve for the remainder only, R_p + A dw, and
   /// add dw back. Where p_k changes a boundary condition (the Mach number: the free stream),
   /// A^{-1} R_p by the block ILU alone is far off: the operator is nearly singular on the uniform
@@ -53,8 +57,7 @@ struct HopfOptions {
   /// the trace's secant correctors, M the Hopf operator's parameter: GMRES took the residual from
   /// 0.068 to 0.073 in 150 iterations without it, and the corrector converged in 6 steps with it).
   /// Empty: A^{-1} R_p.
-  std::function<bool(const std::vector<double>& w, const std::vector<double>& p, std::size_t k, std::vector<double>& dw)>
-      equilibrium_direction;
+  EquilibriumDirection equilibrium_direction;
 };
 
 struct HopfResult {
