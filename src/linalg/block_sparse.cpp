@@ -50,14 +50,23 @@ void BlockSparseMatrix<B, T>::set_zero() {
 
 template <int B, class T>
 void BlockSparseMatrix<B, T>::multiply(const double* x, double* y) const {
+  // Written out: Eigen's acc += block.cast<double>() * x called a separate, not inlined
+  // assignment loop for the cast of every block, which took as long as the product itself (AGARD
+  // coarse trace, float Newton matrix: 7.4 % of a later point in the product and 6.3 % in the
+  // cast; 8.1 % in all written out).
   const int n = block_rows();
   for (int r = 0; r < n; ++r) {
-    Vector acc = Vector::Zero();
-    for (int idx = row_ptr_[r]; idx < row_ptr_[r + 1];
-         ++idx) {
-      acc.noalias() += block_at(idx).template cast<double>() * Eigen::Map<const Vector>(x + B * col_idx_[idx]);
+    double acc[B] = {};
+    for (int idx = row_ptr_[r]; idx < row_ptr_[r + 1]; ++idx) {
+      const T* a = block_at(idx).data();  // row-major
+      const double* xc = x + B * col_idx_[idx];
+      for (int i = 0; i < B; ++i) {
+        double s = 0.0;
+        for (int j = 0; j < B; ++j) s += static_cast<double>(a[B * i + j]) * xc[j];
+        acc[i] += s;
+      }
     }
-    Eigen::Map<Vector>(y + B * r) = acc;
+    for (int i = 0; i < B; ++i) y[B * r + i] = acc[i];
   }
 }
 
