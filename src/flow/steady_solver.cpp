@@ -22,6 +22,7 @@ SteadyOptions read_steady_options(const Section& s) {
   o.startup_drop = s.get_double("startup_drop", o.startup_drop, 0.0, 16.0);
   const std::string op = s.get_choice("operator", "matrix_free", {"first_order", "matrix_free", "exact"});
   o.op = op == "first_order" ? NewtonOperator::FirstOrder : op == "exact" ? NewtonOperator::Exact : NewtonOperator::MatrixFree;
+  o.preconditioner_fill = s.get_int("preconditioner_fill", o.preconditioner_fill, 0, 3);
   o.krylov_restart = s.get_int("krylov_restart", o.krylov_restart, 2, 1000);
   o.single_precision_preconditioner =
       s.get_choice("preconditioner_precision", "single", {"single", "double"}) == "single";
@@ -144,7 +145,7 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
   if (keep_a1)
     A1 = BlockMatrix(jacobian_pattern(sys, 1));
   else
-    P = linalg::BlockSparseMatrix<kNumVars, T>(jacobian_pattern(sys, 1));
+    P = linalg::BlockSparseMatrix<kNumVars, T>(linalg::ilu_fill_pattern(jacobian_pattern(sys, 1), opts.preconditioner_fill));
   std::unique_ptr<BlockMatrix> J2;
   if (opts.op == NewtonOperator::Exact) J2 = std::make_unique<BlockMatrix>(jacobian_pattern(sys, 2));
   linalg::BlockIlu0<kNumVars, T> ilu;

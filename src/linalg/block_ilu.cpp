@@ -1,6 +1,9 @@
 // Block ILU(0) factorisation (IKJ order) and its triangular solves, on fixed-size Eigen blocks.
 #include "aerohopf/linalg/block_ilu.hpp"
 
+#include <algorithm>
+#include <map>
+
 #include <array>
 #include <cmath>
 #include <complex>
@@ -10,6 +13,34 @@
 #include "aerohopf/core/error.hpp"
 
 namespace aerohopf::linalg {
+
+std::vector<std::vector<int>> ilu_fill_pattern(const std::vector<std::vector<int>>& pattern, int level) {
+  if (level <= 0) return pattern;
+  const int n = static_cast<int>(pattern.size());
+  std::vector<std::vector<int>> cols(n);
+  std::vector<std::vector<int>> levs(n);  // the level of each entry of cols
+  for (int i = 0; i < n; ++i) {
+    std::map<int, int> row;  // column -> level; keys above the one being eliminated may be added
+    for (int j : pattern[i]) row[j] = 0;
+    for (auto it = row.begin(); it != row.end() && it->first < i; ++it) {
+      const int k = it->first, lik = it->second;
+      const auto& ck = cols[k];
+      const auto& lk = levs[k];
+      for (std::size_t e = 0; e < ck.size(); ++e) {
+        if (ck[e] <= k) continue;
+        const int lev = lik + lk[e] + 1;
+        if (lev > level) continue;
+        const auto [pos, fresh] = row.emplace(ck[e], lev);
+        if (!fresh) pos->second = std::min(pos->second, lev);
+      }
+    }
+    for (const auto& [j, lev] : row) {
+      cols[i].push_back(j);
+      levs[i].push_back(lev);
+    }
+  }
+  return cols;
+}
 
 namespace {
 

@@ -154,7 +154,7 @@ struct Restart {
 };
 
 Restart restart_at_new_mach(EulerSystem& sys, std::vector<double> w, bool shifted, double target,
-                            int preconditioner_interval = 1) {
+                            int preconditioner_interval = 1, int fill = 0) {
   const Cons<double> old_inf = sys.free_stream();
   FlowOptions o = sys.options();
   o.mach = 0.56;
@@ -171,6 +171,7 @@ Restart restart_at_new_mach(EulerSystem& sys, std::vector<double> w, bool shifte
   so.stall_steps = 3;
   so.max_steps = 40;
   so.preconditioner_interval = preconditioner_interval;
+  so.preconditioner_fill = fill;
   Restart r;
   r.res = solve_steady(sys, w, so, {});
   r.first_drop = r.res.history.empty() ? 1.0 : r.res.history.front().linear_drop;
@@ -231,4 +232,31 @@ TEST(SteadyVerification, AKeptPreconditionerJacobianConvergesToTheSameFlowWithFe
   EXPECT_LE(kept.res.jacobian_updates, (kept.res.steps + 2) / 3);
   EXPECT_LE(kept.res.steps, every.res.steps + 1);
   EXPECT_LT(diff / scale, 1e-7);
+}
+
+TEST(SteadyVerification, TheIluOneFillPreconditionerConvergesToTheSameFlowInFewerIterations) {
+  // The same warm start with block ILU(1) of the first-order Jacobian instead of ILU(0), the
+  // Jacobian assembled every step (factored in its own storage) and kept for 3 steps (factored
+  // from a copy): the same flow, to what the common residual target allows, in fewer GMRES
+  // iterations (AGARD coarse at M 0.96 from the free stream: 229 against 396).
+  FlowOptions o;
+  o.mach = 0.50;
+  Solved s = solve(grid::make_agard_wing(grid::agard_preset("tiny")), o);
+  ASSERT_TRUE(s.res.converged) << s.res.message;
+  const Restart ilu0 = restart_at_new_mach(*s.sys, s.w, true, s.res.residual, 1, 0);
+  const Restart ilu1 = restart_at_new_mach(*s.sys, s.w, true, s.res.residual, 1, 1);
+  const Restart kept = restart_at_new_mach(*s.sys, s.w, true, s.res.residual, 3, 1);
+  for (const Restart* r : {&ilu0, &ilu1, &kept}) ASSERT_TRUE(r->res.converged) << r->res.message;
+  double diff = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < ilu0.w.size(); ++i) {
+    diff = std::max({diff, std::abs(ilu1.w[i] - ilu0.w[i]), std::abs(kept.w[i] - ilu0.w[i])});
+    scale = std::max(scale, std::abs(ilu0.w[i]));
+  }
+  std::printf("ILU(0): %d steps, %d GMRES; ILU(1): %d steps, %d GMRES; ILU(1) kept for 3: %d steps, %d GMRES; "
+              "max |dw| / max |w| = %.2e\n",
+              ilu0.res.steps, ilu0.res.linear_iterations, ilu1.res.steps, ilu1.res.linear_iterations, kept.res.steps,
+              kept.res.linear_iterations, diff / scale);
+  EXPECT_LT(diff / scale, 1e-7);
+  EXPECT_LT(ilu1.res.linear_iterations, 0.85 * ilu0.res.linear_iterations);  // tiny: 70 against 91
+  EXPECT_LT(kept.res.linear_iterations, ilu0.res.linear_iterations);
 }

@@ -263,3 +263,63 @@ TEST(ShiftedBlockDilu, FactorInTheMatrixOwnStorageEqualsTheCopyingFactor) {
   EXPECT_EQ((zr - yr).lpNorm<Eigen::Infinity>(), 0.0);
   EXPECT_EQ((zi - yi).lpNorm<Eigen::Infinity>(), 0.0);
 }
+
+TEST(IluFillPattern, LevelOneOfAFivePointGridAddsTheTwoDiagonalNeighbours) {
+  // Eliminating the south neighbour fills south-east, the west neighbour north-west; level-1
+  // entries then only make level 2. So ILU(1) holds (nx - 1)(ny - 1) entries of each kind more.
+  const int nx = 7, ny = 5;
+  const auto p0 = five_point_pattern(nx, ny);
+  const auto p1 = ilu_fill_pattern(p0, 1);
+  std::size_t n0 = 0, n1 = 0;
+  for (const auto& r : p0) n0 += r.size();
+  for (const auto& r : p1) n1 += r.size();
+  EXPECT_EQ(n1, n0 + 2 * static_cast<std::size_t>((nx - 1) * (ny - 1)));
+  const auto has = [&](int r, int c) { return std::binary_search(p1[r].begin(), p1[r].end(), c); };
+  const int r = 3 + nx * 2;  // an interior cell
+  EXPECT_TRUE(has(r, r - nx + 1));
+  EXPECT_TRUE(has(r, r + nx - 1));
+  EXPECT_FALSE(has(r, r - nx - 1));
+  EXPECT_FALSE(has(r, r + nx + 1));
+  EXPECT_EQ(ilu_fill_pattern(p0, 0), p0);
+}
+
+TEST(IluFillPattern, EnoughLevelsMakeIluTheExactLuRealAndComplexShifted) {
+  // With every fill level kept, ILU on the filled pattern is Gaussian elimination without
+  // pivoting: the dense solve's answer, to double (real) or single (complex<float>) precision.
+  std::mt19937 rng(8);
+  const auto p = ilu_fill_pattern(five_point_pattern(6, 5), 1000);
+  BlockSparseMatrix<5> a(p);
+  {
+    BlockSparseMatrix<5> own(five_point_pattern(6, 5));  // A's own entries only, fill zero
+    fill_random(own, rng);
+    make_diagonally_dominant(own, 0.3);
+    for (int r = 0; r < own.block_rows(); ++r)
+      for (int idx = own.row_ptr()[r]; idx < own.row_ptr()[r + 1]; ++idx)
+        a.block(r, own.col_idx()[idx]) = own.block_at(idx);
+  }
+  const Eigen::MatrixXd dense = to_dense(a);
+  const Eigen::VectorXd b = random_vector(a.rows(), rng);
+  BlockIlu0<5> ilu;
+  ilu.factor(a);
+  Eigen::VectorXd z(a.rows());
+  ilu.solve(b.data(), z.data());
+  const Eigen::VectorXd exact = dense.partialPivLu().solve(b);
+  EXPECT_LT((z - exact).lpNorm<Eigen::Infinity>(), 1e-12 * exact.lpNorm<Eigen::Infinity>());
+  // Without the fill, ILU(0) is far from it.
+  BlockSparseMatrix<5> a0(five_point_pattern(6, 5));
+  for (int r = 0; r < a0.block_rows(); ++r)
+    for (int idx = a0.row_ptr()[r]; idx < a0.row_ptr()[r + 1]; ++idx) a0.block_at(idx) = a.block(r, a0.col_idx()[idx]);
+  BlockIlu0<5> ilu0;
+  ilu0.factor(a0);
+  ilu0.solve(b.data(), z.data());
+  EXPECT_GT((z - exact).lpNorm<Eigen::Infinity>(), 1e-4 * exact.lpNorm<Eigen::Infinity>());
+  // Complex shifted, as the Hopf preconditioner's flow block with fill.
+  const std::complex<double> sigma(0.3, 1.1);
+  BlockIlu0<5, std::complex<float>> cilu;
+  cilu.factor_shifted(a, std::complex<float>(sigma));
+  const Eigen::VectorXd bi = random_vector(a.rows(), rng);
+  Eigen::VectorXcd zc = b.cast<std::complex<double>>() + std::complex<double>(0, 1) * bi;
+  const Eigen::VectorXcd cexact = shifted_dense_solve(dense, sigma, zc);
+  cilu.solve(zc.data(), zc.data());
+  EXPECT_LT((zc - cexact).lpNorm<Eigen::Infinity>(), 1e-5 * cexact.lpNorm<Eigen::Infinity>());
+}

@@ -27,6 +27,12 @@ struct SteadyOptions {
   int startup_order = 1;         ///< order of the residual during start-up (1 or 2)
   double startup_drop = 1.0;     ///< orders of drop before switching to the full order
   NewtonOperator op = NewtonOperator::MatrixFree;
+  /// Level of fill of the block ILU preconditioner of the first-order Jacobian: 0, ILU(0) on its
+  /// pattern; k, ILU(k). AGARD coarse, M 0.96 from the free stream: 229 GMRES iterations and
+  /// 13.8 s with ILU(1), 396 and 17.4 s with ILU(0), 15 MB more (81 -> 96 MB); ILU(2) 17.0 s.
+  /// The default stays 0: a solve ends anywhere in the last step's two orders, and with ILU(1)
+  /// the Isogai slab's equilibrium ended above the reduced Hopf form's 1e-8 (inf-norm 6.4e-7).
+  int preconditioner_fill = 0;
   int krylov_restart = 30;       ///< GMRES(m): m + 1 Krylov vectors dominate the memory
   bool single_precision_preconditioner = true;  ///< float block ILU: half the memory of double
   int krylov_max_iters = 120;

@@ -25,6 +25,12 @@ class SingularPivot : public Error {
   int row_;
 };
 
+/// The block pattern of ILU(level) of a matrix with this pattern (columns of every row,
+/// ascending, the diagonal included): the fill entries whose level of fill, lev(i, j) =
+/// min over k of lev(i, k) + lev(k, j) + 1 (0 for A's own entries), is at most `level`.
+/// BlockIlu0 on a matrix with this pattern (A's values, zeros in the fill) is ILU(level).
+std::vector<std::vector<int>> ilu_fill_pattern(const std::vector<std::vector<int>>& pattern, int level);
+
 template <int B, class T = double>
 class BlockIlu0 {
  public:
