@@ -5,6 +5,7 @@
 // 1400 for complex ILU(0) factors; the same preconditioner on the face-neighbour stencil).
 #include <algorithm>
 #include <complex>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -14,6 +15,15 @@
 #include "aerohopf/linalg/block_ilu.hpp"
 
 namespace aerohopf::coupling::detail {
+
+/// The first-order flow Jacobian at w in float, on the pattern of ILU(fill) (explicit zeros in
+/// the fill) for FlowShiftedIlu.
+inline flow::FloatBlockMatrix first_order_flow_jacobian(const flow::EulerSystem& flow, int fill,
+                                                        const std::function<void(flow::FloatBlockMatrix&)>& assemble) {
+  flow::FloatBlockMatrix A(linalg::ilu_fill_pattern(flow::jacobian_pattern(flow, 1), fill));
+  assemble(A);
+  return A;
+}
 
 /// (A_ff - sigma I)^{-1} approximately, on complex vectors as (re, im) arrays.
 class FlowShiftedIlu {
@@ -25,11 +35,19 @@ class FlowShiftedIlu {
   /// float Jacobian passed as an rvalue is factored in its own storage, which it gives up (no
   /// copy of the Jacobian at any time).
   /// A singular pivot is reported with its cell of `flow`.
+  /// With fill > 0, A must have the pattern of ILU(fill) (first_order_flow_jacobian); a complex
+  /// shift is then factored by complex block ILU on it (ILU(fill) of A - sigma I), not D-ILU.
   template <class M>
-  FlowShiftedIlu(M&& A, Complex sigma, const flow::EulerSystem& flow) : complex_(sigma.imag() != 0.0) {
+  FlowShiftedIlu(M&& A, Complex sigma, const flow::EulerSystem& flow, int fill = 0)
+      : complex_(sigma.imag() != 0.0), filled_(fill > 0) {
     try {
       if (!complex_) {
         real_.factor_shifted(std::forward<M>(A), static_cast<float>(sigma.real()));
+        return;
+      }
+      if (filled_) {
+        filled_ilu_.factor_shifted(A, std::complex<float>(sigma));
+        scratch_.resize(static_cast<std::size_t>(kNv) * static_cast<std::size_t>(A.block_rows()));
         return;
       }
       complex_ilu_.factor(std::forward<M>(A), sigma);
@@ -49,14 +67,25 @@ class FlowShiftedIlu {
       else std::fill(z_im, z_im + n, 0.0);
       return;
     }
+    if (filled_) {
+      for (std::size_t i = 0; i < scratch_.size(); ++i) scratch_[i] = Complex(r_re[i], r_im ? r_im[i] : 0.0);
+      filled_ilu_.solve(scratch_.data(), scratch_.data());
+      for (std::size_t i = 0; i < scratch_.size(); ++i) {
+        z_re[i] = scratch_[i].real();
+        z_im[i] = scratch_[i].imag();
+      }
+      return;
+    }
     complex_ilu_.solve(r_re, r_im, z_re, z_im);
   }
 
  private:
   std::size_t n_real() const { return static_cast<std::size_t>(kNv) * static_cast<std::size_t>(real_.block_rows()); }
-  bool complex_;
+  bool complex_, filled_;
   linalg::BlockIlu0<kNv, float> real_;
   linalg::ShiftedBlockDilu<kNv> complex_ilu_;
+  linalg::BlockIlu0<kNv, std::complex<float>> filled_ilu_;
+  mutable std::vector<Complex> scratch_;  // solve()'s interleaved copy (filled_ only; not thread-safe)
 };
 
 }  // namespace aerohopf::coupling::detail

@@ -33,6 +33,9 @@ struct ShiftedSolveOptions {
   /// Exact level up to this many unknowns: complex sparse LU of the assembled coupled matrix;
   /// above it, GMRES on the exact product with the block preconditioner.
   std::size_t direct_limit = 20000;
+  /// The block preconditioner's flow block: 0, block D-ILU of the first-order Jacobian shifted
+  /// (no fill); k, complex block ILU(k) of it.
+  int preconditioner_fill = 0;
   int restart = 60;          ///< Exact level: GMRES(m) on the real 2N form
   int max_iters = 1200;
   double rel_tol = 1e-10;
@@ -105,11 +108,13 @@ class AeroelasticDynamics : public stability::DynamicalSystem {
 
 /// The block-LU preconditioner of (A - sigma I) described above, built at (w, mu); `Js` is the
 /// structure's own dR_s/ds (the speed ratio's scaling applied), `afs` and `dqds` A_fs and
-/// dQ/d(q, qdot) at w if the caller has them (else both are computed, about 2.5 n residuals).
+/// dQ/d(q, qdot) at w if the caller has them (else both are computed, about 2.5 n residuals);
+/// `fill` the flow block's level of ILU fill (ShiftedSolveOptions::preconditioner_fill).
 std::unique_ptr<stability::ShiftedSolver> coupled_block_preconditioner(const AeroelasticSystem& sys, const double* w,
                                                                        double mu, std::complex<double> sigma,
                                                                        const Eigen::MatrixXd& Js,
                                                                        const Eigen::MatrixXd* afs = nullptr,
-                                                                       const Eigen::MatrixXd* dqds = nullptr);
+                                                                       const Eigen::MatrixXd* dqds = nullptr,
+                                                                       int fill = 0);
 
 }  // namespace aerohopf::coupling

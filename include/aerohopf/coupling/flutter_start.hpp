@@ -47,6 +47,9 @@ struct TransferOptions {
   /// table costs a fraction, and the crossing found is the first-order system's Hopf point (the
   /// start of the paper's first-to-second-order switching).
   int order = 2;
+  /// The flow solves' preconditioner: block ILU of this level of fill of the first-order Jacobian
+  /// (order 2; 0: block D-ILU without fill).
+  int preconditioner_fill = 0;
   /// Order 2: keep the operator assembled in float (13 blocks per cell), or apply the exact
   /// product matrix-free (less memory, dearer iterations; hopf.newton_products = "dual").
   bool stored_operator = true;
