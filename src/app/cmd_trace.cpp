@@ -326,10 +326,11 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
     }
     h = stability::solve_hopf(dyn, p, g, ho);
     if (spdlog::should_log(spdlog::level::debug)) {
-      std::string hist;
+      std::string hist, lin;
       for (double r : h.residual_history) hist += fmt::format(" {:.1e}", r);
-      spdlog::debug("trace: M {:.4f}: Hopf solve {:.1f} s, {} attempt(s), Newton residuals{}", mach, hopf_clock.seconds(),
-                    h.attempts, hist);
+      for (long l : h.linear_iterations) lin += fmt::format(" {}", l);
+      spdlog::debug("trace: M {:.4f}: Hopf solve {:.1f} s, {} attempt(s), Newton residuals{}; GMRES per step{}", mach,
+                    hopf_clock.seconds(), h.attempts, hist, lin);
     }
     if (!h.converged) {
       why = h.message;
