@@ -77,9 +77,9 @@ HopfCase read_hopf_case(const CaseFile& cf) {
   h.max_restarts = hs.get_int("krylov_restarts", h.max_restarts, 0, 100);
   h.float_basis = hs.get_choice("krylov_basis", "float", {"float", "double"}) == "float";
   h.transfer.float_basis = h.float_basis;
-  h.transfer.stored_operator = h.dynamics.float_newton_matrix;
+  h.transfer.stored_operator = h.dynamics.float_newton_matrix;  // "dual": the p-k table without it too
   h.dynamics.preconditioner_fill = hs.get_int("preconditioner_fill", h.dynamics.preconditioner_fill, 0, 3);
-  h.transfer.preconditioner_fill = h.dynamics.preconditioner_fill;  // "dual": the p-k table without it too
+  h.transfer.preconditioner_fill = h.dynamics.preconditioner_fill;
   h.eig.krylov_dim = hs.get_int("eigen_krylov_dim", 30, 4, 500);
   h.eig.n_wanted = hs.get_int("eigen_wanted", 4, 1, 50);
   h.tol = hs.get_double("tolerance", 1e-10, 1e-14, 1e-2);

@@ -16,8 +16,8 @@
 
 namespace aerohopf::coupling::detail {
 
-/// The first-order flow Jacobian at w in float, on the pattern of ILU(fill) (explicit zeros in
-/// the fill) for FlowShiftedIlu.
+/// A float matrix on the pattern of ILU(fill) of the first-order flow Jacobian (explicit zeros in
+/// the fill), filled by `assemble` (the Jacobian at the caller's state), for FlowShiftedIlu.
 inline flow::FloatBlockMatrix first_order_flow_jacobian(const flow::EulerSystem& flow, int fill,
                                                         const std::function<void(flow::FloatBlockMatrix&)>& assemble) {
   flow::FloatBlockMatrix A(linalg::ilu_fill_pattern(flow::jacobian_pattern(flow, 1), fill));

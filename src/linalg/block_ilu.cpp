@@ -1,13 +1,13 @@
-// Block ILU(0) factorisation (IKJ order) and its triangular solves, on fixed-size Eigen blocks.
+// Block ILU(0) factorisation (IKJ order) and its triangular solves, on fixed-size Eigen blocks;
+// ILU(k) as ILU(0) on the pattern of its fill (ilu_fill_pattern).
 #include "aerohopf/linalg/block_ilu.hpp"
 
 #include <algorithm>
-#include <map>
-
 #include <array>
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <map>
 #include <utility>
 
 #include "aerohopf/core/error.hpp"
