@@ -1,5 +1,8 @@
 #pragma once
 // Shared helpers for tests: scratch directories, running the CLI, reference-data paths.
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -47,6 +50,13 @@ inline std::vector<std::vector<std::string>> read_csv(const std::string& path) {
     rows.push_back(r);
   }
   return rows;
+}
+
+/// The index of column `name` in a CSV header row (a test failure if it is missing).
+inline std::size_t csv_column(const std::vector<std::string>& header, const std::string& name) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  EXPECT_NE(it, header.end()) << name;
+  return static_cast<std::size_t>(it - header.begin());
 }
 
 /// Runs the aerohopf CLI with `args`, capturing stderr+stdout into `output`; returns exit code.

@@ -24,9 +24,7 @@ class CoupledBlockPreconditioner : public stability::ShiftedSolver {
   CoupledBlockPreconditioner(const AeroelasticSystem& sys, const double* w, double mu, Complex sigma,
                              const Eigen::MatrixXd& Js, const Eigen::MatrixXd* afs, const Eigen::MatrixXd* dqds, int fill)
       : nf_(sys.n_flow()), ns_(2 * sys.n_modes()) {
-    flow_ = std::make_unique<FlowShiftedIlu>(
-        detail::first_order_flow_jacobian(sys.flow(), fill, [&](flow::FloatBlockMatrix& A) { sys.flow_jacobian(w, 1, A); }),
-        sigma, sys.flow(), fill);
+    flow_ = std::make_unique<FlowShiftedIlu>(detail::first_order_flow_jacobian(sys, w, fill), sigma, sys.flow(), fill);
     Eigen::MatrixXd own_afs, own_dqds;
     if (afs == nullptr || dqds == nullptr) sys.structure_derivatives(w, &own_afs, &own_dqds);
     const Eigen::MatrixXd& Afs = afs && dqds ? *afs : own_afs;

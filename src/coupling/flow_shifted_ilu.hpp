@@ -5,23 +5,22 @@
 // 1400 for complex ILU(0) factors; the same preconditioner on the face-neighbour stencil).
 #include <algorithm>
 #include <complex>
-#include <functional>
 #include <utility>
 #include <vector>
 
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/coupling/aeroelastic_system.hpp"
 #include "aerohopf/flow/euler_system.hpp"
 #include "aerohopf/flow/jacobian.hpp"
 #include "aerohopf/linalg/block_ilu.hpp"
 
 namespace aerohopf::coupling::detail {
 
-/// A float matrix on the pattern of ILU(fill) of the first-order flow Jacobian (explicit zeros in
-/// the fill), filled by `assemble` (the Jacobian at the caller's state), for FlowShiftedIlu.
-inline flow::FloatBlockMatrix first_order_flow_jacobian(const flow::EulerSystem& flow, int fill,
-                                                        const std::function<void(flow::FloatBlockMatrix&)>& assemble) {
-  flow::FloatBlockMatrix A(linalg::ilu_fill_pattern(flow::jacobian_pattern(flow, 1), fill));
-  assemble(A);
+/// The first-order flow Jacobian of `sys` at w in float, on the pattern of ILU(fill) (explicit
+/// zeros in the fill), for FlowShiftedIlu.
+inline flow::FloatBlockMatrix first_order_flow_jacobian(const AeroelasticSystem& sys, const double* w, int fill) {
+  flow::FloatBlockMatrix A(linalg::ilu_fill_pattern(flow::jacobian_pattern(sys.flow(), 1), fill));
+  sys.flow_jacobian(w, 1, A);
   return A;
 }
 

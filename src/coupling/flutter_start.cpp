@@ -163,10 +163,8 @@ std::unique_ptr<detail::FlowShiftedIlu> AeroTransfer::preconditioner(double omeg
   // (The second-order operator's own blocks on this stencil instead: GMRES(20) stalls at 0.97 of
   // ||b|| on AGARD coarse at the lowest table frequency. The first-order Jacobian it is.)
   const int fill = opts_.preconditioner_fill;
-  return std::make_unique<detail::FlowShiftedIlu>(
-      detail::first_order_flow_jacobian(sys_.flow(), fill,
-                                        [&](flow::FloatBlockMatrix& J1) { sys_.flow_jacobian(w0_.data(), 1, J1); }),
-      Complex(0.0, omega), sys_.flow(), fill);
+  return std::make_unique<detail::FlowShiftedIlu>(detail::first_order_flow_jacobian(sys_, w0_.data(), fill),
+                                                  Complex(0.0, omega), sys_.flow(), fill);
 }
 
 std::function<void(const double*, double*)> AeroTransfer::exact_product() const {

@@ -142,11 +142,7 @@ TEST_P(CliTraceIsogai, ArclengthPointsAreHopfPointsOfTheReducedForm) {
       << out;
   const auto rows = read_csv(dir + "/boundary.csv");
   ASSERT_EQ(rows.size(), 5u) << out;  // header and 4 points
-  const auto col = [&](const std::string& name) {
-    const auto it = std::find(rows[0].begin(), rows[0].end(), name);
-    EXPECT_NE(it, rows[0].end()) << name;
-    return static_cast<std::size_t>(it - rows[0].begin());
-  };
+  const auto col = [&](const std::string& name) { return aerohopf::testing::csv_column(rows[0], name); };
   // The first row's time is its own solve's, p-k start included (it was left at 0).
   for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_GT(std::stod(rows[i][col("wall_s")]), 0.0) << "row " << i;
   const std::vector<std::string>& last = rows.back();

@@ -28,11 +28,7 @@ TEST(CliTraceIncidence, CoarseArclengthTraceStepsWithoutCutsAndMatchesAFreshHopf
   ASSERT_EQ(run_cli("trace " + c + " --out " + dir + " --set trace.max_points=4", &out), 0) << out;
   const auto rows = read_csv(dir + "/boundary.csv");
   ASSERT_EQ(rows.size(), 5u) << out;  // header and 4 points
-  const auto col = [&](const std::string& name) {
-    const auto it = std::find(rows[0].begin(), rows[0].end(), name);
-    EXPECT_NE(it, rows[0].end()) << name;
-    return static_cast<std::size_t>(it - rows[0].begin());
-  };
+  const auto col = [&](const std::string& name) { return aerohopf::testing::csv_column(rows[0], name); };
   EXPECT_EQ(out.find("failed after"), std::string::npos) << out;  // no corrector failed
   for (std::size_t r = 2; r < rows.size(); ++r) {
     EXPECT_GE(std::stod(rows[r][col("step")]), std::stod(rows[2][col("step")])) << "row " << r;  // never cut
