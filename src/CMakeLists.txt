@@ -78,7 +78,7 @@ target_link_libraries(aerohopf_all INTERFACE aerohopf::coupling aerohopf::core a
 install(TARGETS aerohopf_all EXPORT aerohopfTargets)
 
 add_executable(aerohopf app/main.cpp app/cmd_grid.cpp app/cmd_steady.cpp app/cmd_modes.cpp app/cmd_hopf.cpp app/cmd_trace.cpp app/cmd_transient.cpp app/mach_dynamics.cpp app/plot.cpp)
-target_link_libraries(aerohopf PRIVATE aerohopf::aerohopf CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(aerohopf PRIVATE aerohopf::aerohopf CLI11::CLI11 spdlog::spdlog Threads::Threads)
 aerohopf_warnings(aerohopf)
 aerohopf_sanitize(aerohopf)
 install(TARGETS aerohopf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

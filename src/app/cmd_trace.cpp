@@ -13,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <future>
 #include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -50,6 +51,9 @@ struct TraceCase {
   /// The later points' Hopf Newton: linear solves to this constant relative tolerance (0:
   /// Eisenstat-Walker, whose first tolerance of 0.5 wastes a step on the predictor's O(0.1) residual).
   double newton_forcing = 1e-2;
+  /// Natural steps: solve the next point's steady flow on a second thread while this point's Hopf
+  /// solve runs (it depends only on the last two flows). The rows are the same either way.
+  bool flow_ahead = true;
   std::vector<double> sos_mach, sos_m_s;  ///< speed of sound against Mach (wings); empty: constant speed
   std::vector<double> exp_mach, exp_fsi, exp_freq;
 };
@@ -79,6 +83,7 @@ TraceCase read_trace_case(const CaseFile& cf) {
   t.warm_preconditioner_interval =
       s.get_int("warm_preconditioner_interval", t.warm_preconditioner_interval, 1, 1000);
   t.newton_forcing = s.get_double("newton_forcing", t.newton_forcing, 0.0, 0.5);
+  t.flow_ahead = s.get_bool("flow_ahead", t.flow_ahead);
   t.sos_mach = s.get_doubles("speed_of_sound_mach", {});
   t.sos_m_s = same_length(s, "speed_of_sound_m_s", t.sos_mach.size());
   for (std::size_t i = 1; i < t.sos_mach.size(); ++i)
@@ -122,6 +127,13 @@ double secant_factor(const TraceState& s, double mach) {
   return s.prev_mach != 0.0 ? (mach - s.mach) / (s.mach - s.prev_mach) : 0.0;
 }
 double secant(double x, double x_prev, double a) { return x + a * (x - x_prev); }
+/// secant() of each entry (x itself where there is no x_prev).
+std::vector<double> extrapolate(const std::vector<double>& x, const std::vector<double>& x_prev, double a) {
+  std::vector<double> y = x;
+  if (a != 0.0 && x_prev.size() == x.size())
+    for (std::size_t i = 0; i < y.size(); ++i) y[i] = secant(x[i], x_prev[i], a);
+  return y;
+}
 
 const char* kColumns[] = {"mach", "mu", "rho_inf", "U_inf", "fsi", "freq_ratio", "omega", "k", "speed_ratio",
                           "mass_ratio", "newton_steps", "linear_iterations", "step", "wall_s"};
@@ -237,20 +249,29 @@ flow::Cons<double> free_stream_at(const HopfModel& model, double mach) {
   return flow::free_stream(fo);
 }
 
-/// One traced point: the model at `mach`, the steady flow from s.wf, the Hopf solve from s.
-/// Returns false (with the reason) if any stage fails.
-bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts, double mach,
-                 TraceState& s, stability::HopfResult& h, std::vector<double>& p, std::string& why) {
+/// One point's steady flow: the system at its Mach number, the rest state on the converged flow,
+/// and the flow (the next point's predictor). Depends only on the last two points' flows, so the
+/// next point's flow can be solved while this point's Hopf solve runs (trace.flow_ahead).
+struct PointFlow {
+  double mach = 0.0;
+  std::unique_ptr<coupling::AeroelasticSystem> sys;
+  std::vector<double> w0, wf;
+  detail::FlowStart flow_start;  ///< s.flow_start after this flow's starts
+  std::string error;             ///< why the flow failed (empty: it converged)
+};
+
+/// The steady flow at `mach` from the flows in s (s.wf at s.mach, s.prev_wf at s.prev_mach):
+/// reads only s.mach, s.prev_mach, s.wf, s.prev_wf, s.flow_start and s.steady_target.
+PointFlow solve_point_flow(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts, double mach,
+                           const TraceState& s) {
+  PointFlow f;
+  f.mach = mach;
+  f.flow_start = s.flow_start;
   try {
-    const auto sys = model.system(mach);
+    f.sys = model.system(mach);
+    const auto& sys = f.sys;
     // Secant predictor through the last two points (the last point alone at the start).
     const double a = secant_factor(s, mach);
-    const auto extrapolate = [a](const std::vector<double>& x, const std::vector<double>& x_prev) {
-      std::vector<double> y = x;
-      if (a != 0.0 && x_prev.size() == x.size())
-        for (std::size_t i = 0; i < y.size(); ++i) y[i] += a * (x[i] - x_prev[i]);
-      return y;
-    };
     // The flow starts from the secant through the last two flows (the error O(dM^2), not O(dM)),
     // or from the last flow where that is not physical (a shock that moved a cell). Either is
     // shifted to this Mach number's free stream exactly (flow::shift_state says why): the secant
@@ -267,7 +288,7 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
     shift(wf, 0.0);
     int first = std::max(s.flow_start.level, 1);
     if (s.flow_start.level == 0 && !s.prev_wf.empty()) {
-      std::vector<double> x = extrapolate(s.wf, s.prev_wf);
+      std::vector<double> x = extrapolate(s.wf, s.prev_wf, a);
       shift(x, a);
       if (flow::physical_state(x)) {
         wf = std::move(x);
@@ -282,13 +303,12 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
     // their target, which moves with the solver's path (with a Jacobian every step, below ftol).
     warm.preconditioner_interval = t.warm_preconditioner_interval;
     warm.startup_order = t.warm_order;
-    std::vector<double> w0;
     // From the predicted flow; if that fails, from the last flow itself (and no predictor from
     // then on); last, from the free stream.
-    for (int start = first; start <= 2 && w0.empty(); ++start) {
+    for (int start = first; start <= 2 && f.w0.empty(); ++start) {
       if (start == 2) {
         wf.clear();
-        w0 = steady_equilibrium(*sys, wf, sopts);
+        f.w0 = steady_equilibrium(*sys, wf, sopts);
         break;
       }
       if (start == 1 && first == 0) {
@@ -296,25 +316,47 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
         shift(wf, 0.0);
       }
       try {
-        w0 = steady_equilibrium(*sys, wf, warm);
-        s.flow_start.converged(start);
+        f.w0 = steady_equilibrium(*sys, wf, warm);
+        f.flow_start.converged(start);
       } catch (const Error& e) {  // e.g. a shock that moves too far at once
-        s.flow_start.stalled(start);
+        f.flow_start.stalled(start);
         spdlog::warn("trace: the steady flow at M {:.4f} from the {} (CFL {:g}) failed ({}); again from the {}{}", mach,
                      start == 0 ? "secant through the last two flows" : "last point's flow", warm.cfl_start, e.what(),
                      start == 0 ? "last point's flow" : "free stream",
                      start == 0                  ? ", and without the secant from here on"
-                     : s.flow_start.level == 2 ? ", as all later points will be (two stalls in a row)"
+                     : f.flow_start.level == 2 ? ", as all later points will be (two stalls in a row)"
                                                  : "");
       }
     }
+    f.wf = std::move(wf);
+  } catch (const Error& e) {
+    f.error = e.what();
+    f.w0.clear();
+  }
+  return f;
+}
+
+/// One traced point: the Hopf solve from s on the point's flow f (solve_point_flow). Returns false
+/// (with the reason) if the flow or the Hopf solve failed.
+bool solve_point(const HopfModel& model, const TraceCase& t, PointFlow& f, TraceState& s, stability::HopfResult& h,
+                 std::vector<double>& p, std::string& why) {
+  s.flow_start = f.flow_start;
+  if (!f.error.empty()) {
+    why = f.error;
+    return false;
+  }
+  const double mach = f.mach;
+  try {
+    const auto& sys = f.sys;
+    const std::vector<double>& w0 = f.w0;
+    const double a = secant_factor(s, mach);
     const coupling::AeroelasticDynamics dyn(*sys, model.hc.dynamics);
     const std::size_t k = model.hc.sweep_speed ? 1 : 0;
     p = {model.mu_fixed, speed_ratio_at(t, model.hc, mach)};
     stability::HopfGuess g;
     g.w = w0;
-    g.P1 = extrapolate(s.P1, s.prev_P1);
-    g.P2 = extrapolate(s.P2, s.prev_P2);
+    g.P1 = extrapolate(s.P1, s.prev_P1, a);
+    g.P2 = extrapolate(s.P2, s.prev_P2, a);
     g.q = s.q;
     g.mu = secant(s.value, s.prev_value, a);
     g.omega = secant(s.omega, s.prev_omega, a);
@@ -337,7 +379,7 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
       return false;
     }
     s.prev_wf = std::move(s.wf);
-    s.wf = std::move(wf);
+    s.wf = std::move(f.wf);
     return true;
   } catch (const Error& e) {
     why = e.what();
@@ -345,15 +387,35 @@ bool solve_point(const HopfModel& model, const TraceCase& t, const flow::SteadyO
   }
 }
 
-/// The first point, found from scratch as `aerohopf hopf` does.
+/// solve_point_flow(model, t, sopts, mach, after) on a second thread.
+std::future<PointFlow> flow_ahead(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts,
+                                  double mach, TraceState after) {
+  spdlog::debug("trace: solving the flow at M {:.4f} ahead, on a second thread", mach);
+  return std::async(std::launch::async, [&model, &t, &sopts, mach, after = std::move(after)] {
+    return solve_point_flow(model, t, sopts, mach, after);
+  });
+}
+
+/// The first point, found from scratch as `aerohopf hopf` does. With trace.flow_ahead, the second
+/// point's flow starts into *ahead (if given) as soon as this one's is solved.
 TraceState first_point(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts,
-                       const std::string& out, stability::HopfResult& h, std::vector<double>& p) {
+                       const std::string& out, stability::HopfResult& h, std::vector<double>& p,
+                       std::future<PointFlow>* ahead = nullptr) {
   const HopfCase& hc = model.hc;
   const auto sys = model.system(t.mach_start);
   TraceState s;
   flow::SteadyResult st;
   const std::vector<double> w0 = steady_equilibrium(*sys, s.wf, sopts, &st);
   s.steady_target = st.residual;
+  if (ahead && t.flow_ahead && t.max_points > 1) {
+    TraceState after;  // as the loop in trace_natural will start the second point (step t.step)
+    after.mach = t.mach_start;
+    after.wf = s.wf;
+    after.steady_target = s.steady_target;
+    const double dir = t.mach_end > t.mach_start ? 1.0 : -1.0;
+    *ahead = flow_ahead(model, t, sopts, t.mach_start + dir * std::min(t.step, dir * (t.mach_end - t.mach_start)),
+                       std::move(after));
+  }
   const coupling::AeroelasticDynamics dyn(*sys, hc.dynamics);
   const std::size_t k = hc.sweep_speed ? 1 : 0;
   p = {model.mu_fixed, speed_ratio_at(t, hc, t.mach_start)};
@@ -418,12 +480,22 @@ void checkpoint(const std::string& out, const TraceState& s, const nlohmann::jso
              [&](std::ostream& o) { write_state(o, s); });
 }
 
+/// The step after a point that took `step` and row["newton_steps"] Newton steps: toward
+/// trace.target_newton_steps, by a factor 0.5-1.5, within [min_step, max_step].
+double next_step(const TraceCase& t, double step, const nlohmann::json& row) {
+  const long newton = row.at("newton_steps").get<long>();
+  const double grow =
+      std::clamp(static_cast<double>(t.target_newton_steps) / static_cast<double>(std::max(1L, newton)), 0.5, 1.5);
+  return std::clamp(step * grow, t.min_step, t.max_step);
+}
+
 /// Natural-parameter steps in Mach (the paper's method); returns why the trace stopped.
 std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts,
                           const std::string& out, bool resume, const Stopwatch& clock, nlohmann::json& rows) {
   const double dir = t.mach_end > t.mach_start ? 1.0 : -1.0;
 
   TraceState s;
+  std::future<PointFlow> ahead;  // the next point's flow, solved on a second thread (trace.flow_ahead)
   const std::string ck = out + "/checkpoint/trace.json";
   if (resume && std::ifstream(ck).good()) {
     const auto sys = model.system(t.mach_start);
@@ -437,7 +509,7 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
   } else {
     stability::HopfResult h;
     std::vector<double> p;
-    s = first_point(model, t, sopts, out, h, p);
+    s = first_point(model, t, sopts, out, h, p, &ahead);
     s.step = t.step;
     accept(model, t.mach_start, h, p, 0.0, clock.seconds(), s, rows);
     checkpoint(out, s, rows);
@@ -451,11 +523,36 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
     const double step = std::min(s.step, dir * (t.mach_end - s.mach));
     const double mach = s.mach + dir * step;
     Stopwatch point_clock;
+    PointFlow f;
+    if (ahead.valid()) {  // solved during the last point's Hopf solve: used if it is at this Mach number
+      PointFlow g = ahead.get();
+      if (g.mach == mach) {
+        f = std::move(g);
+        spdlog::debug("trace: M {:.4f}: the flow solved ahead is used", mach);
+      } else
+        spdlog::debug("trace: the flow solved ahead at M {:.4f} is not used (the next point is at M {:.4f})", g.mach,
+                      mach);
+    }
+    if (!f.sys && f.error.empty()) f = solve_point_flow(model, t, sopts, mach, s);
+    // The next point's flow, while this one's Hopf solve runs: from this flow and the last one, at
+    // the Mach number the step control will most likely choose (the step as after the last point).
+    if (t.flow_ahead && f.error.empty() && static_cast<int>(rows.size()) + 1 < t.max_points &&
+        dir * (t.mach_end - mach) > 1e-12) {
+      TraceState after;  // the flow part of the state after this point (solve_point_flow reads no more)
+      after.mach = mach;
+      after.prev_mach = s.mach;
+      after.wf = f.wf;
+      after.prev_wf = s.wf;
+      after.flow_start = f.flow_start;
+      after.steady_target = s.steady_target;
+      const double next_mach = mach + dir * std::min(next_step(t, step, rows.back()), dir * (t.mach_end - mach));
+      ahead = flow_ahead(model, t, sopts, next_mach, std::move(after));
+    }
     TraceState next = s;
     stability::HopfResult h;
     std::vector<double> p;
     std::string why;
-    bool ok = solve_point(model, t, sopts, mach, next, h, p, why);
+    bool ok = solve_point(model, t, f, next, h, p, why);
     s.flow_start = next.flow_start;  // a stalled start is not tried again, whatever the point did
     // Natural steps cannot follow a fold in Mach: past one, Newton lands on another branch.
     const double a = secant_factor(s, mach);
@@ -478,9 +575,7 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
       continue;
     }
     accept(model, mach, h, p, step, point_clock.seconds(), next, rows);
-    const double grow = std::clamp(
-        static_cast<double>(t.target_newton_steps) / static_cast<double>(std::max(1L, h.newton_steps)), 0.5, 1.5);
-    next.step = std::clamp(step * grow, t.min_step, t.max_step);
+    next.step = next_step(t, step, rows.back());
     s = std::move(next);
     checkpoint(out, s, rows);
   }

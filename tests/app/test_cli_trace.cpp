@@ -106,6 +106,33 @@ TEST(CliTrace, TinyAgardTraceMatchesAFreshHopfPointAndResumesAfterAKill) {
       }
 }
 
+// trace.flow_ahead (the default) solves each next point's steady flow on a second thread while the
+// point's Hopf solve runs. The flow ahead must be the one the next point would have solved itself:
+// every later point uses it, and the rows are those of the one-thread trace to the last digit.
+TEST(CliTrace, TheFlowSolvedAheadGivesTheRowsOfTheOneThreadTrace) {
+  const std::string a = scratch_dir("cli_trace_ahead"), b = scratch_dir("cli_trace_one_thread");
+  std::string out_a, out_b;
+  ASSERT_EQ(run_cli("-v trace " + kCase + " --out " + a, &out_a), 0) << out_a;
+  ASSERT_EQ(run_cli("-v trace " + kCase + " --set trace.flow_ahead=false --out " + b, &out_b), 0) << out_b;
+  const auto count = [](const std::string& s, const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(out_a, "the flow solved ahead is used"), 4u) << out_a;  // M 0.92, 0.94, 0.96, 0.98
+  EXPECT_EQ(count(out_a, "is not used"), 0u) << out_a;
+  EXPECT_EQ(count(out_b, "ahead"), 0u) << out_b;
+  const auto ra = read_csv(a + "/boundary.csv"), rb = read_csv(b + "/boundary.csv");
+  ASSERT_EQ(ra.size(), 6u);
+  ASSERT_EQ(rb.size(), ra.size());
+  const std::size_t wall = static_cast<std::size_t>(std::find(ra[0].begin(), ra[0].end(), "wall_s") - ra[0].begin());
+  for (std::size_t r = 0; r < ra.size(); ++r)
+    for (std::size_t c = 0; c < ra[r].size(); ++c)
+      if (c != wall) {
+        EXPECT_EQ(ra[r][c], rb[r][c]) << "row " << r << " column " << ra[0][c];
+      }
+}
+
 TEST(CliTrace, BadTraceTableIsAOneLineError) {
   const std::string c = "trace " + kCase + " --out " + scratch_dir("cli_trace_bad");
   std::string out;
