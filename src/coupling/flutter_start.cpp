@@ -7,6 +7,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <future>
 #include <string>
 #include <utility>
 
@@ -23,25 +25,24 @@ constexpr double kPi = 3.14159265358979323846;
 
 /// Y = (A - i omega)^{-1} B column by column: GMRES on the real 2N form [[A, omega], [-omega, A]]
 /// of the float-stored A2, with the block ILU of the shifted first-order Jacobian as right
-/// preconditioner; then mixed-precision refinement: the residual from `exact` (A x for a complex
-/// x as the pair [x_re; x_im], in double), and corrections solved with A2 again, until it meets
-/// o.rel_tol (A2's rounding alone leaves about 2e-6).
+/// preconditioner; then mixed-precision refinement: the residual from the exact product (A x for
+/// a complex x as the pair [x_re; x_im], in double), and corrections solved with A2 again, until
+/// it meets o.rel_tol (A2's rounding alone leaves about 2e-6).
 /// The right-hand sides come column by column from `rhs` (b = re + i im), and Y holds the
 /// solutions: one n x cols complex matrix in memory, not two (Y on entry is the initial guess
 /// when `warm` and of that shape).
+/// The columns are independent: exact.size() threads share them (column c on thread
+/// c % exact.size(), each with its own exact product, since a product evaluates residuals in its
+/// system's scratch), and Y is the same whatever the number of threads. `pre` and `rhs` must then
+/// be safe to call from several threads at once.
 using RhsColumn = std::function<void(Eigen::Index column, double* re, double* im)>;
-/// A2 null: GMRES applies `exact` itself (no stored operator; the refinement then has nothing to do).
+using Product = std::function<void(const double*, double*)>;
+/// A2 null: GMRES applies the exact product itself (no stored operator; the refinement then has nothing to do).
 void shifted_flow_solve(std::size_t n, const flow::FloatBlockMatrix* A2, const detail::FlowShiftedIlu& pre,
                         double omega, Eigen::Index cols, const RhsColumn& rhs, const TransferOptions& o,
-                        long& iterations, const std::function<void(const double*, double*)>& exact,
-                        Eigen::MatrixXcd& Y, bool warm) {
-  sundials::Context ctx;
-  sundials::KrylovOptions ko;
-  ko.restart = o.restart;
-  ko.max_iters = o.max_iters;
-  ko.rel_tol = o.rel_tol;
-  if (o.float_basis) ko.method = sundials::KrylovOptions::Method::FloatGmres;
-  sundials::KrylovSolver gmres(ctx, static_cast<sundials::index>(2 * n), ko);
+                        long& iterations, const std::vector<Product>& exact, Eigen::MatrixXcd& Y, bool warm) {
+  warm = warm && Y.rows() == static_cast<Eigen::Index>(n) && Y.cols() == cols;
+  if (!warm) Y.resize(static_cast<Eigen::Index>(n), cols);
   // The real 2N form [[A, omega], [-omega, A]]: the shift's part added to out = [A in_re; A in_im].
   const auto add_shift = [&](const double* in, double* out) {
     for (std::size_t i = 0; i < n; ++i) {
@@ -49,67 +50,96 @@ void shifted_flow_solve(std::size_t n, const flow::FloatBlockMatrix* A2, const d
       out[n + i] -= omega * in[i];
     }
   };
-  const auto apply = [&](const double* in, double* out) {
-    if (A2) {
-      A2->multiply(in, out);
-      A2->multiply(in + n, out + n);
-    } else {
-      exact(in, out);
-    }
-    add_shift(in, out);
-  };
   const auto norm = [](const std::vector<double>& v) {
     double s = 0.0;
     for (double e : v) s += e * e;
     return std::sqrt(s);
   };
   const auto precond = [&](const double* in, double* out) { pre.solve(in, in + n, out, out + n); };
-  warm = warm && Y.rows() == static_cast<Eigen::Index>(n) && Y.cols() == cols;
-  if (!warm) Y.resize(static_cast<Eigen::Index>(n), cols);
-  std::vector<double> b(2 * n), x(2 * n), r(2 * n), dx(2 * n);
-  for (Eigen::Index c = 0; c < cols; ++c) {
-    rhs(c, b.data(), b.data() + n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const Complex g = warm ? Y(static_cast<Eigen::Index>(i), c) : Complex(0.0, 0.0);
-      x[i] = g.real();
-      x[n + i] = g.imag();
+  // Columns first, first + stride, ...: returns their GMRES iterations.
+  const auto solve_columns = [&](Eigen::Index first, Eigen::Index stride, const Product& product) {
+    const auto apply = [&](const double* in, double* out) {
+      if (A2) {
+        A2->multiply(in, out);
+        A2->multiply(in + n, out + n);
+      } else {
+        product(in, out);
+      }
+      add_shift(in, out);
+    };
+    sundials::Context ctx;
+    sundials::KrylovOptions ko;
+    ko.restart = o.restart;
+    ko.max_iters = o.max_iters;
+    ko.rel_tol = o.rel_tol;
+    if (o.float_basis) ko.method = sundials::KrylovOptions::Method::FloatGmres;
+    sundials::KrylovSolver gmres(ctx, static_cast<sundials::index>(2 * n), ko);
+    std::vector<double> b(2 * n), x(2 * n), r(2 * n), dx(2 * n);
+    long done = 0;
+    for (Eigen::Index c = first; c < cols; c += stride) {
+      rhs(c, b.data(), b.data() + n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const Complex g = warm ? Y(static_cast<Eigen::Index>(i), c) : Complex(0.0, 0.0);
+        x[i] = g.real();
+        x[n + i] = g.imag();
+      }
+      sundials::KrylovResult kr = gmres.solve(apply, precond, b.data(), x.data());
+      int its = kr.iterations;
+      // Restarting from the current x (the true residual) refines a solve whose estimate drifted.
+      for (int refine = 0; refine < 3 && !kr.converged && kr.initial_residual > 0.0; ++refine) {
+        const double before = kr.final_residual;
+        kr = gmres.solve(apply, precond, b.data(), x.data());
+        its += kr.iterations;
+        if (!(kr.final_residual < 0.5 * before)) break;
+      }
+      const double bn = norm(b);
+      constexpr int kCorrections = 3;
+      for (int pass = 0; pass <= kCorrections && kr.converged && bn > 0.0; ++pass) {
+        product(x.data(), r.data());
+        add_shift(x.data(), r.data());
+        for (std::size_t i = 0; i < 2 * n; ++i) r[i] = b[i] - r[i];
+        const double rn = norm(r);
+        if (rn <= o.rel_tol * bn) break;
+        if (pass == kCorrections)
+          fail("flow solve (A_ff - {:.6g}i) y = b (column {}): the mixed-precision refinement left {:.2e} of ||b|| "
+               "after {} corrections, asked {:.0e}",
+               omega, c, rn / bn, kCorrections, o.rel_tol);
+        std::fill(dx.begin(), dx.end(), 0.0);
+        gmres.set_rel_tol(std::min(0.5, std::max(1e-3, 0.5 * o.rel_tol * bn / rn)));
+        kr = gmres.solve(apply, precond, r.data(), dx.data());
+        gmres.set_rel_tol(o.rel_tol);
+        its += kr.iterations;
+        for (std::size_t i = 0; i < 2 * n; ++i) x[i] += dx[i];
+      }
+      done += its;
+      if (!kr.converged && kr.initial_residual > 0.0) {
+        fail("flow solve (A_ff - {:.6g}i) y = b (column {}): GMRES({}) reached {:.2e} of ||b||, asked {:.0e}, in {} "
+             "iterations, restarted from its last iterate 3 times: {}",
+             omega, c, o.restart, kr.final_residual / bn, o.rel_tol, its, kr.message);
+      }
+      for (std::size_t i = 0; i < n; ++i) Y(static_cast<Eigen::Index>(i), c) = Complex(x[i], x[n + i]);
     }
-    sundials::KrylovResult kr = gmres.solve(apply, precond, b.data(), x.data());
-    int its = kr.iterations;
-    // Restarting from the current x (the true residual) refines a solve whose estimate drifted.
-    for (int refine = 0; refine < 3 && !kr.converged && kr.initial_residual > 0.0; ++refine) {
-      const double before = kr.final_residual;
-      kr = gmres.solve(apply, precond, b.data(), x.data());
-      its += kr.iterations;
-      if (!(kr.final_residual < 0.5 * before)) break;
-    }
-    const double bn = norm(b);
-    constexpr int kCorrections = 3;
-    for (int pass = 0; pass <= kCorrections && kr.converged && bn > 0.0; ++pass) {
-      exact(x.data(), r.data());
-      add_shift(x.data(), r.data());
-      for (std::size_t i = 0; i < 2 * n; ++i) r[i] = b[i] - r[i];
-      const double rn = norm(r);
-      if (rn <= o.rel_tol * bn) break;
-      if (pass == kCorrections)
-        fail("flow solve (A_ff - {:.6g}i) y = b (column {}): the mixed-precision refinement left {:.2e} of ||b|| "
-             "after {} corrections, asked {:.0e}",
-             omega, c, rn / bn, kCorrections, o.rel_tol);
-      std::fill(dx.begin(), dx.end(), 0.0);
-      gmres.set_rel_tol(std::min(0.5, std::max(1e-3, 0.5 * o.rel_tol * bn / rn)));
-      kr = gmres.solve(apply, precond, r.data(), dx.data());
-      gmres.set_rel_tol(o.rel_tol);
-      its += kr.iterations;
-      for (std::size_t i = 0; i < 2 * n; ++i) x[i] += dx[i];
-    }
-    iterations += its;
-    if (!kr.converged && kr.initial_residual > 0.0) {
-      fail("flow solve (A_ff - {:.6g}i) y = b (column {}): GMRES({}) reached {:.2e} of ||b||, asked {:.0e}, in {} "
-           "iterations, restarted from its last iterate 3 times: {}",
-           omega, c, o.restart, kr.final_residual / bn, o.rel_tol, its, kr.message);
-    }
-    for (std::size_t i = 0; i < n; ++i) Y(static_cast<Eigen::Index>(i), c) = Complex(x[i], x[n + i]);
+    return done;
+  };
+  const Eigen::Index threads = std::min<Eigen::Index>(static_cast<Eigen::Index>(exact.size()), cols);
+  std::vector<std::future<long>> others;
+  for (Eigen::Index t = 1; t < threads; ++t)
+    others.push_back(std::async(std::launch::async, solve_columns, t, threads, std::cref(exact[static_cast<std::size_t>(t)])));
+  // Every thread is waited for before an error leaves (the first one found is reported).
+  std::exception_ptr error;
+  try {
+    iterations += solve_columns(0, std::max<Eigen::Index>(threads, 1), exact.front());
+  } catch (...) {
+    error = std::current_exception();
   }
+  for (auto& f : others) {
+    try {
+      iterations += f.get();
+    } catch (...) {
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace
@@ -135,6 +165,10 @@ AeroTransfer::AeroTransfer(const AeroelasticSystem& sys, const double* w0, doubl
   }
   sys.structure_derivatives(w0, &Afs_, &dQds_);
   dQdw_ = sys.force_flow_jacobian(w0);
+  AEROHOPF_CHECK(o.threads >= 1, "the aerodynamic transfer table needs at least 1 thread, got {}", o.threads);
+  // (FlowShiftedIlu's filled solve has scratch of its own: one thread.)
+  const int threads = o.preconditioner_fill > 0 ? 1 : std::min(o.threads, static_cast<int>(Afs_.cols() / 2));
+  for (int t = 1; t < threads; ++t) copies_.push_back(std::make_unique<AeroelasticSystem>(sys));
   // Chebyshev-Lobatto nodes, ascending, and their barycentric weights (-1)^j, halved at the ends.
   // The effective H's damping part Im G / omega has no value at omega = 0: the table then starts
   // at 1 % of omega_max.
@@ -167,11 +201,16 @@ std::unique_ptr<detail::FlowShiftedIlu> AeroTransfer::preconditioner(double omeg
                                                   Complex(0.0, omega), sys_.flow(), fill);
 }
 
-std::function<void(const double*, double*)> AeroTransfer::exact_product() const {
+std::vector<std::function<void(const double*, double*)>> AeroTransfer::exact_products() const {
   const std::size_t n = sys_.n_flow();
-  return [this, n](const double* in, double* out) {
-    sys_.flow_jacobian_product(w0_.data(), opts_.order, in, in + n, out, out + n);
-  };
+  std::vector<std::function<void(const double*, double*)>> products;
+  for (std::size_t t = 0; t <= copies_.size(); ++t) {
+    const AeroelasticSystem& sys = t == 0 ? sys_ : *copies_[t - 1];
+    products.emplace_back([this, &sys, n](const double* in, double* out) {
+      sys.flow_jacobian_product(w0_.data(), opts_.order, in, in + n, out, out + n);
+    });
+  }
+  return products;
 }
 
 Eigen::MatrixXcd AeroTransfer::evaluate(double omega) const {
@@ -194,7 +233,7 @@ Eigen::MatrixXcd AeroTransfer::solve_transfer(double omega, const TransferOption
           im[i] = omega * Afs_(i, n + c);
         }
       },
-      o, iterations_, exact_product(), Y, true);
+      o, iterations_, exact_products(), Y, true);
   solves_ += static_cast<int>(n);
   const Eigen::MatrixXcd G =
       dQds_.leftCols(n).cast<Complex>() + iw * dQds_.rightCols(n).cast<Complex>() - dQdw_.cast<Complex>() * Y;
@@ -224,7 +263,7 @@ Eigen::VectorXcd AeroTransfer::flow_response(double omega, const Eigen::VectorXc
           im[i] = b[i].imag();
         }
       },
-      opts_, iterations_, exact_product(), Y, warm);
+      opts_, iterations_, exact_products(), Y, warm);
   return -Y.col(0);
 }
 

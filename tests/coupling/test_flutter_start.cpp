@@ -2,7 +2,8 @@
 // case A, M 0.7): the interpolated aerodynamic transfer matrix against direct flow solves (with
 // its observed convergence in the number of frequencies), and the p-k crossing against the Hopf
 // point of the whole coupled system, at which the reduced structural eigenproblem with H
-// evaluated directly must have the eigenvalue i omega exactly.
+// evaluated directly must have the eigenvalue i omega exactly; and the table on two threads
+// against one.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -168,4 +169,24 @@ TEST(FlutterStart, WarmDirectEvaluationsEqualColdOnesInFewerIterations) {
   // response starts from the columns at its own frequency: 36 of 89.
   EXPECT_LT(second, 3 * first / 4);
   EXPECT_LT(response, response_cold / 2);
+}
+
+TEST(FlutterStart, TwoThreadsGiveTheOneThreadTableToTheLastDigit) {
+  // The table's columns (one a mode) shared by two threads, each with its own system for the
+  // exact products (a product loads the state into its system's fields): the same solves, warm
+  // started from the same columns, so the same numbers. Matrix-free too, where every GMRES
+  // iteration is an exact product.
+  const Slab s = isogai_slab();
+  for (bool stored : {true, false}) {
+    coupling::TransferOptions one, two;
+    one.points = two.points = 3;
+    one.stored_operator = two.stored_operator = stored;
+    one.threads = 1;
+    two.threads = 2;
+    const coupling::AeroTransfer h1(*s.sys, s.w0.data(), 0.0, 0.6, one), h2(*s.sys, s.w0.data(), 0.0, 0.6, two);
+    for (double w : h1.nodes()) EXPECT_EQ((h2.at(w) - h1.at(w)).norm(), 0.0) << "omega " << w << ", stored " << stored;
+    EXPECT_EQ((h2.evaluate(0.2437) - h1.evaluate(0.2437)).norm(), 0.0) << "stored " << stored;
+    EXPECT_EQ(h2.gmres_iterations(), h1.gmres_iterations());
+    EXPECT_GT(h1.gmres_iterations(), 0);
+  }
 }

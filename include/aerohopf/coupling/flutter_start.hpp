@@ -53,6 +53,10 @@ struct TransferOptions {
   /// Order 2: keep the operator assembled in float (13 blocks per cell), or apply the exact
   /// product matrix-free (less memory, dearer iterations; hopf.newton_products = "dual").
   bool stored_operator = true;
+  /// Threads sharing each frequency's columns (one structural mode each). Each thread past the
+  /// first keeps its own copy of the system for the exact products. The table is the same
+  /// whatever the number. With preconditioner_fill > 0 the solves run on one thread.
+  int threads = 2;
 };
 
 /// H(i omega) of the system at the equilibrium w0, tabulated and interpolated (barycentric
@@ -93,9 +97,11 @@ class AeroTransfer {
   /// The block ILU of the shifted first-order flow Jacobian, A_ff - i omega.
   std::unique_ptr<detail::FlowShiftedIlu> preconditioner(double omega) const;
   /// The exact A_ff of the table's order on a complex pair [x_re; x_im] (dual numbers, double).
-  std::function<void(const double*, double*)> exact_product() const;
+  /// One for each thread of the flow solves (the first on sys_, the others on its copies).
+  std::vector<std::function<void(const double*, double*)>> exact_products() const;
 
   const AeroelasticSystem& sys_;
+  std::vector<std::unique_ptr<AeroelasticSystem>> copies_;  // the other threads' systems (TransferOptions::threads)
   std::vector<double> w0_;
   flow::FloatBlockMatrix A_;  // the flow Jacobian of the table's order, in float: the operator
   Eigen::MatrixXd Afs_, dQds_;
