@@ -255,6 +255,9 @@ flow::Cons<double> free_stream_at(const HopfModel& model, double mach) {
 struct PointFlow {
   double mach = 0.0;
   std::unique_ptr<coupling::AeroelasticSystem> sys;
+  /// The dynamics on sys for the Hopf solve; on the flow-ahead thread, with its products' blocks
+  /// at w0 already built (AeroelasticDynamics::prepare).
+  std::unique_ptr<coupling::AeroelasticDynamics> dyn;
   std::vector<double> w0, wf;
   detail::FlowStart flow_start;  ///< s.flow_start after this flow's starts
   std::string error;             ///< why the flow failed (empty: it converged)
@@ -329,6 +332,7 @@ PointFlow solve_point_flow(const HopfModel& model, const TraceCase& t, const flo
       }
     }
     f.wf = std::move(wf);
+    f.dyn = std::make_unique<coupling::AeroelasticDynamics>(*sys, model.hc.dynamics);
   } catch (const Error& e) {
     f.error = e.what();
     f.w0.clear();
@@ -347,10 +351,9 @@ bool solve_point(const HopfModel& model, const TraceCase& t, PointFlow& f, Trace
   }
   const double mach = f.mach;
   try {
-    const auto& sys = f.sys;
     const std::vector<double>& w0 = f.w0;
     const double a = secant_factor(s, mach);
-    const coupling::AeroelasticDynamics dyn(*sys, model.hc.dynamics);
+    const coupling::AeroelasticDynamics& dyn = *f.dyn;
     const std::size_t k = model.hc.sweep_speed ? 1 : 0;
     p = {model.mu_fixed, speed_ratio_at(t, model.hc, mach)};
     stability::HopfGuess g;
@@ -392,7 +395,9 @@ std::future<PointFlow> flow_ahead(const HopfModel& model, const TraceCase& t, co
                                   double mach, TraceState after) {
   spdlog::debug("trace: solving the flow at M {:.4f} ahead, on a second thread", mach);
   return std::async(std::launch::async, [&model, &t, &sopts, mach, after = std::move(after)] {
-    return solve_point_flow(model, t, sopts, mach, after);
+    PointFlow f = solve_point_flow(model, t, sopts, mach, after);
+    if (f.error.empty()) f.dyn->prepare(f.w0.data());  // off the Hopf solve's path too
+    return f;
   });
 }
 

@@ -286,6 +286,12 @@ void AeroelasticDynamics::jacobian_times2(const double* w, const std::vector<dou
   structure_rows(p, x2, dQdw * Eigen::Map<const Eigen::VectorXd>(x2, nf) + dq2, y2);
 }
 
+void AeroelasticDynamics::prepare(const double* w) const {
+  const bool dual = opts_.product == CoupledProduct::Exact || opts_.product == CoupledProduct::FirstOrder;
+  if (dual && opts_.float_newton_matrix) float_flow_jacobian(w);
+  else blocks(w);
+}
+
 void AeroelasticDynamics::newton_jacobian_times2(const double* w, const std::vector<double>& p, const double* x1,
                                                  const double* x2, double* y1, double* y2) const {
   const bool dual = opts_.product == CoupledProduct::Exact || opts_.product == CoupledProduct::FirstOrder;

@@ -74,6 +74,10 @@ class AeroelasticDynamics : public stability::DynamicalSystem {
                                                            stability::JacobianLevel level) const override;
 
   const AeroelasticSystem& system() const { return sys_; }
+  /// Builds now what the products at state w are made from (the coupling blocks, and the float
+  /// Newton matrix when the options use one), which a solve at w then finds built: e.g. on
+  /// another thread, while this object is not otherwise in use.
+  void prepare(const double* w) const;
   /// dR_s/ds of the structure alone at speed ratio r: [[0, I], [-M^{-1} K / r^2, -M^{-1} C / r]].
   Eigen::MatrixXd structure_state_jacobian(double r) const;
   static double speed_ratio(const std::vector<double>& p) { return p.size() > 1 ? p[1] : 1.0; }
