@@ -3,7 +3,9 @@
 // one by natural-parameter stepping in Mach (the paper's method): the steady flow re-solved at the
 // new Mach from the previous one, and the reduced Hopf system from the previous point's mode,
 // parameter and frequency. The Mach step adapts to the Newton steps taken, and a failed point
-// halves it. After every point: boundary.csv, and a checkpoint (checkpoint/trace.json with the
+// halves it. With trace.flow_ahead, the next point's steady flow (and the blocks its Hopf solve is
+// made from) is solved on a second thread while this point's Hopf solve runs: it depends only on
+// the last two flows. After every point: boundary.csv, and a checkpoint (checkpoint/trace.json with the
 // rows, checkpoint/state_N.bin with the flow and the mode) that --resume continues from, giving
 // the same rows as an uninterrupted run. At the end: boundary.png (gnuplot).
 #include <spdlog/spdlog.h>

@@ -32,8 +32,8 @@ constexpr double kPi = 3.14159265358979323846;
 /// solutions: one n x cols complex matrix in memory, not two (Y on entry is the initial guess
 /// when `warm` and of that shape).
 /// The columns are independent: exact.size() threads share them (column c on thread
-/// c % exact.size(), each with its own exact product, since a product evaluates residuals in its
-/// system's scratch), and Y is the same whatever the number of threads. `pre` and `rhs` must then
+/// c % exact.size(), each with its own exact product, since a product loads the state into its
+/// system's fields), and Y is the same whatever the number of threads. `pre` and `rhs` must then
 /// be safe to call from several threads at once.
 using RhsColumn = std::function<void(Eigen::Index column, double* re, double* im)>;
 using Product = std::function<void(const double*, double*)>;

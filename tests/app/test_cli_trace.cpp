@@ -41,6 +41,19 @@ std::size_t checkpoint_rows(const std::string& dir) {
   }
 }
 
+/// The same boundary.csv rows, digit for digit, but for the wall_s column.
+void expect_same_rows_but_wall_times(const std::vector<std::vector<std::string>>& got,
+                                     const std::vector<std::vector<std::string>>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  ASSERT_FALSE(want.empty());
+  const auto wall = static_cast<std::size_t>(std::find(want[0].begin(), want[0].end(), "wall_s") - want[0].begin());
+  for (std::size_t r = 0; r < want.size(); ++r)
+    for (std::size_t c = 0; c < want[r].size(); ++c)
+      if (c != wall) {
+        EXPECT_EQ(got[r][c], want[r][c]) << "row " << r << " column " << want[0][c];
+      }
+}
+
 }  // namespace
 
 TEST(CliTrace, TinyAgardTraceMatchesAFreshHopfPointAndResumesAfterAKill) {
@@ -96,14 +109,7 @@ TEST(CliTrace, TinyAgardTraceMatchesAFreshHopfPointAndResumesAfterAKill) {
   ASSERT_LT(done, 5u) << "the trace finished before it could be killed";
   ASSERT_EQ(run_cli("trace " + kCase + " --out " + b + " --resume", &out), 0) << out;
   EXPECT_NE(out.find("resuming after"), std::string::npos) << out;
-  const auto resumed = read_csv(b + "/boundary.csv");
-  ASSERT_EQ(resumed.size(), rows.size());
-  const std::size_t wall = static_cast<std::size_t>(std::find(rows[0].begin(), rows[0].end(), "wall_s") - rows[0].begin());
-  for (std::size_t r = 0; r < rows.size(); ++r)
-    for (std::size_t c = 0; c < rows[r].size(); ++c)
-      if (c != wall) {
-        EXPECT_EQ(resumed[r][c], rows[r][c]) << "row " << r << " column " << rows[0][c];
-      }
+  expect_same_rows_but_wall_times(read_csv(b + "/boundary.csv"), rows);
 }
 
 // trace.flow_ahead (the default) solves each next point's steady flow on a second thread while the
@@ -122,15 +128,9 @@ TEST(CliTrace, TheFlowSolvedAheadGivesTheRowsOfTheOneThreadTrace) {
   EXPECT_EQ(count(out_a, "the flow solved ahead is used"), 4u) << out_a;  // M 0.92, 0.94, 0.96, 0.98
   EXPECT_EQ(count(out_a, "is not used"), 0u) << out_a;
   EXPECT_EQ(count(out_b, "ahead"), 0u) << out_b;
-  const auto ra = read_csv(a + "/boundary.csv"), rb = read_csv(b + "/boundary.csv");
+  const auto ra = read_csv(a + "/boundary.csv");
   ASSERT_EQ(ra.size(), 6u);
-  ASSERT_EQ(rb.size(), ra.size());
-  const std::size_t wall = static_cast<std::size_t>(std::find(ra[0].begin(), ra[0].end(), "wall_s") - ra[0].begin());
-  for (std::size_t r = 0; r < ra.size(); ++r)
-    for (std::size_t c = 0; c < ra[r].size(); ++c)
-      if (c != wall) {
-        EXPECT_EQ(ra[r][c], rb[r][c]) << "row " << r << " column " << ra[0][c];
-      }
+  expect_same_rows_but_wall_times(read_csv(b + "/boundary.csv"), ra);
 }
 
 TEST(CliTrace, BadTraceTableIsAOneLineError) {
