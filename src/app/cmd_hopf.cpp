@@ -65,7 +65,7 @@ HopfCase read_hopf_case(const CaseFile& cf) {
   h.transfer.restart = hs.get_int("transfer_restart", h.transfer.restart, 5, 1000);
   h.transfer.rel_tol = hs.get_double("transfer_tolerance", h.transfer.rel_tol, 1e-13, 1e-3);
   h.transfer.table_rel_tol = hs.get_double("transfer_table_tolerance", h.transfer.table_rel_tol, 1e-13, 1e-2);
-  h.transfer.threads = hs.get_int("transfer_threads", h.transfer.threads, 1, 64);
+  h.transfer.threads = hs.get_int("transfer_threads", default_threads(), 1, 64);
   h.first_order_start = hs.get_bool("first_order_start", h.transfer.order == 1);
   if (h.transfer.order == 1 && !h.first_order_start)
     fail("{}: hopf.transfer_order = 1 finds the first-order system's Hopf point, so it needs first_order_start",

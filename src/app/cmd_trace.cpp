@@ -55,6 +55,7 @@ struct TraceCase {
   double newton_forcing = 1e-2;
   /// Natural steps: solve the next point's steady flow on a second thread while this point's Hopf
   /// solve runs (it depends only on the last two flows). The rows are the same either way.
+  /// The case's default: on where the machine has two cores or more.
   bool flow_ahead = true;
   std::vector<double> sos_mach, sos_m_s;  ///< speed of sound against Mach (wings); empty: constant speed
   std::vector<double> exp_mach, exp_fsi, exp_freq;
@@ -85,7 +86,7 @@ TraceCase read_trace_case(const CaseFile& cf) {
   t.warm_preconditioner_interval =
       s.get_int("warm_preconditioner_interval", t.warm_preconditioner_interval, 1, 1000);
   t.newton_forcing = s.get_double("newton_forcing", t.newton_forcing, 0.0, 0.5);
-  t.flow_ahead = s.get_bool("flow_ahead", t.flow_ahead);
+  t.flow_ahead = s.get_bool("flow_ahead", default_threads() > 1);
   t.sos_mach = s.get_doubles("speed_of_sound_mach", {});
   t.sos_m_s = same_length(s, "speed_of_sound_m_s", t.sos_mach.size());
   for (std::size_t i = 1; i < t.sos_mach.size(); ++i)

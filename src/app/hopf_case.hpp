@@ -2,9 +2,11 @@
 // Internal to the app: the [aeroelastic] / [hopf] case tables and the pieces `hopf` and `trace`
 // share (the model at a Mach number, the steady equilibrium, the eigen start, the Hopf options
 // and the reported flutter quantities).
+#include <algorithm>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "aerohopf/core/case_file.hpp"
@@ -17,6 +19,12 @@
 #include "aerohopf/structure/structure_options.hpp"
 
 namespace aerohopf::app {
+
+/// The threads the commands use by default: the machine's cores, at most 2 (what the trace's
+/// flow-ahead and the p-k table's columns can use on the AGARD case), at least 1.
+inline int default_threads() {
+  return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1U, 2U));
+}
 
 /// [aeroelastic] and [hopf]: the structural model and the Hopf parameter and its sweep.
 struct HopfCase {

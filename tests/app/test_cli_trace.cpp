@@ -112,13 +112,13 @@ TEST(CliTrace, TinyAgardTraceMatchesAFreshHopfPointAndResumesAfterAKill) {
   expect_same_rows_but_wall_times(read_csv(b + "/boundary.csv"), rows);
 }
 
-// trace.flow_ahead (the default) solves each next point's steady flow on a second thread while the
+// trace.flow_ahead (the default on two cores or more) solves each next point's steady flow on a second thread while the
 // point's Hopf solve runs. The flow ahead must be the one the next point would have solved itself:
 // every later point uses it, and the rows are those of the one-thread trace to the last digit.
 TEST(CliTrace, TheFlowSolvedAheadGivesTheRowsOfTheOneThreadTrace) {
   const std::string a = scratch_dir("cli_trace_ahead"), b = scratch_dir("cli_trace_one_thread");
   std::string out_a, out_b;
-  ASSERT_EQ(run_cli("-v trace " + kCase + " --out " + a, &out_a), 0) << out_a;
+  ASSERT_EQ(run_cli("-v trace " + kCase + " --set trace.flow_ahead=true --out " + a, &out_a), 0) << out_a;
   ASSERT_EQ(run_cli("-v trace " + kCase + " --set trace.flow_ahead=false --out " + b, &out_b), 0) << out_b;
   const auto count = [](const std::string& s, const std::string& what) {
     std::size_t n = 0;
