@@ -20,8 +20,9 @@
 
 namespace aerohopf::app {
 
-/// The threads the commands use by default: the machine's cores, at most 2 (what the trace's
-/// flow-ahead and the p-k table's columns can use on the AGARD case), at least 1.
+/// The threads the commands use by default: the machine's cores, at least 1 and at most 2. The
+/// trace's flow ahead uses two; the p-k table could use one a mode (hopf.transfer_threads), but
+/// more than two was not measured.
 inline int default_threads() {
   return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1U, 2U));
 }
