@@ -393,6 +393,13 @@ bool solve_point(const HopfModel& model, const TraceCase& t, PointFlow& f, Trace
   }
 }
 
+/// The Mach number a step of `step` from `from` reaches, stopping at trace.mach_end. The flow
+/// solved ahead is used only where its Mach number equals the point's, so both come from here.
+double step_end(const TraceCase& t, double from, double step) {
+  const double dir = t.mach_end > t.mach_start ? 1.0 : -1.0;
+  return from + dir * std::min(step, dir * (t.mach_end - from));
+}
+
 /// solve_point_flow(model, t, sopts, mach, after) on a second thread.
 std::future<PointFlow> flow_ahead(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts,
                                   double mach, TraceState after) {
@@ -420,9 +427,7 @@ TraceState first_point(const HopfModel& model, const TraceCase& t, const flow::S
     after.mach = t.mach_start;
     after.wf = s.wf;
     after.steady_target = s.steady_target;
-    const double dir = t.mach_end > t.mach_start ? 1.0 : -1.0;
-    *ahead = flow_ahead(model, t, sopts, t.mach_start + dir * std::min(t.step, dir * (t.mach_end - t.mach_start)),
-                       std::move(after));
+    *ahead = flow_ahead(model, t, sopts, step_end(t, t.mach_start, t.step), std::move(after));
   }
   const coupling::AeroelasticDynamics dyn(*sys, hc.dynamics);
   const std::size_t k = hc.sweep_speed ? 1 : 0;
@@ -529,7 +534,7 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
       break;
     }
     const double step = std::min(s.step, dir * (t.mach_end - s.mach));
-    const double mach = s.mach + dir * step;
+    const double mach = step_end(t, s.mach, s.step);
     Stopwatch point_clock;
     PointFlow f;
     if (ahead.valid()) {  // solved during the last point's Hopf solve: used if it is at this Mach number
@@ -553,8 +558,7 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
       after.prev_wf = s.wf;
       after.flow_start = f.flow_start;
       after.steady_target = s.steady_target;
-      const double next_mach = mach + dir * std::min(next_step(t, step, rows.back()), dir * (t.mach_end - mach));
-      ahead = flow_ahead(model, t, sopts, next_mach, std::move(after));
+      ahead = flow_ahead(model, t, sopts, step_end(t, mach, next_step(t, step, rows.back())), std::move(after));
     }
     TraceState next = s;
     stability::HopfResult h;
