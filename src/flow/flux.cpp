@@ -15,7 +15,8 @@ struct FluxEntry {
   FluxType type;
 };
 
-constexpr FluxEntry kFluxes[] = {{"osher", FluxType::Osher}, {"roe", FluxType::Roe}};
+constexpr FluxEntry kFluxes[] = {
+    {"osher", FluxType::Osher}, {"roe", FluxType::Roe}, {"roe-smooth", FluxType::RoeSmooth}};
 
 std::string accepted_names() {
   std::string s;

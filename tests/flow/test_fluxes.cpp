@@ -1,7 +1,8 @@
-// Convective numerical fluxes (Osher, Roe) on moving faces: consistency with the ALE physical
-// flux, orientation and rotation symmetry, upwinding, stationary contacts, the Osher path's
-// Riemann invariants and sonic point, Dual Jacobians against finite differences, and Sod's
-// shock tube against the exact plateau values.
+// Convective numerical fluxes (Osher, Roe, smooth Roe) on moving faces: consistency with the ALE
+// physical flux, orientation and rotation symmetry, upwinding, stationary contacts, the Osher
+// path's Riemann invariants and sonic point, Dual Jacobians against finite differences, the
+// smooth Roe flux's smoothness and its distance from Roe's, and Sod's shock tube against the
+// exact plateau values.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 
 #include "aerohopf/core/dual.hpp"
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/flow/face_flux.hpp"
 #include "aerohopf/flow/flux.hpp"
 
 using namespace aerohopf::flow;
@@ -21,7 +23,11 @@ using aerohopf::Dual;
 namespace {
 
 constexpr double kGm1 = kGamma - 1.0;
-constexpr FluxType kTypes[] = {FluxType::Osher, FluxType::Roe};
+constexpr FluxType kTypes[] = {FluxType::Osher, FluxType::Roe, FluxType::RoeSmooth};
+/// The fluxes whose dissipation vanishes with a wave speed: exactly upwind where the flow is
+/// supersonic, and no mass through a stationary contact. The smooth Roe flux keeps a dissipation
+/// of order entropy_fix^2 c on every wave (RoeSmoothFlux tests).
+constexpr FluxType kSharpTypes[] = {FluxType::Osher, FluxType::Roe};
 
 using Vec3 = std::array<double, 3>;
 
@@ -113,6 +119,7 @@ Cons<double> flux_of(FluxType t, const Cons<double>& UL, const Cons<double>& UR,
 TEST(FluxRegistry, ParsesNamesAndRejectsOthersListingTheAcceptedOnes) {
   EXPECT_EQ(parse_flux("osher"), FluxType::Osher);
   EXPECT_EQ(parse_flux("roe"), FluxType::Roe);
+  EXPECT_EQ(parse_flux("roe-smooth"), FluxType::RoeSmooth);
   for (FluxType t : kTypes) EXPECT_EQ(parse_flux(flux_name(t)), t);
   try {
     parse_flux("hllc");
@@ -131,6 +138,15 @@ TEST(FluxRegistry, NumericalFluxDispatchesToTheNamedKernel) {
   const Cons<double> UL = rng.physical_state(), UR = rng.physical_state();
   EXPECT_EQ(numerical_flux(FluxType::Osher, UL, UR, f), osher_flux(UL, UR, f));
   EXPECT_EQ(numerical_flux(FluxType::Roe, UL, UR, f), roe_flux(UL, UR, f));
+  EXPECT_EQ(numerical_flux(FluxType::RoeSmooth, UL, UR, f, 0.2), roe_flux(UL, UR, f, 0.2, true));
+  EXPECT_EQ(numerical_flux(FluxType::Roe, UL, UR, f, 0.3), roe_flux(UL, UR, f, 0.3));
+  EXPECT_GT(rel_diff(roe_flux(UL, UR, f, 0.2, true), roe_flux(UL, UR, f, 0.1, true)), 1e-9);
+  // The face flux passes the case's entropy_fix on (it used to take the kernel's default).
+  FlowOptions o;
+  o.order = 1;
+  o.flux = FluxType::RoeSmooth;
+  o.entropy_fix = 0.2;
+  EXPECT_EQ(face_flux(UL, UL, UR, UR, f, o), roe_flux(UL, UR, f, 0.2, true));
   EXPECT_GT(rel_diff(osher_flux(UL, UR, f), roe_flux(UL, UR, f)), 1e-6);  // they do differ
 }
 
@@ -200,7 +216,7 @@ TEST(Fluxes, RotationRotatesMomentumFluxOnly) {
 
 TEST(Fluxes, SupersonicRelativeToTheFaceIsFullyUpwind) {
   Rng rng(4);
-  for (FluxType t : kTypes) {
+  for (FluxType t : kSharpTypes) {
     double worst = 0.0;
     for (int i = 0; i < 100; ++i) {
       const FaceGeom f = rng.moving_face();
@@ -216,7 +232,7 @@ TEST(Fluxes, SupersonicRelativeToTheFaceIsFullyUpwind) {
 
 TEST(Fluxes, StationaryContactPassesOnlyThePressureFlux) {
   Rng rng(6);
-  for (FluxType t : kTypes) {
+  for (FluxType t : kSharpTypes) {
     for (int i = 0; i < 50; ++i) {
       const FaceGeom f = rng.moving_face();
       const double p = rng.uniform(0.2, 5.0);
@@ -380,6 +396,110 @@ TEST(Fluxes, DualJacobiansMatchCentralDifferences) {
       worst = std::max(worst, err / jmax);
     }
     EXPECT_LT(worst, 1e-6) << flux_name(t);
+  }
+}
+
+namespace {
+
+/// A pair of states along a path in s, with its exact derivative in s (Dual<1>), on the fixed
+/// face S = (0, 0, 1.3).
+struct FluxPath {
+  Cons<Dual<1>> (*left)(const Dual<1>& s);
+  Cons<Dual<1>> (*right)(const Dual<1>& s);
+};
+
+Cons<Dual<1>> dual_state(double rho, const Dual<1>& un, double ut, double p) {
+  return {Dual<1>(rho), Dual<1>(rho * ut), Dual<1>(0.0), rho * un,
+          p / kGm1 + 0.5 * rho * (un * un + ut * ut)};
+}
+
+/// dF/ds at s along the path.
+Cons<double> flux_slope(FluxType t, const FluxPath& path, double s) {
+  FaceGeom f;
+  f.S[2] = 1.3;
+  const Dual<1> x = Dual<1>::variable(s, 0);
+  const Cons<Dual<1>> F = numerical_flux(t, path.left(x), path.right(x), f);
+  Cons<double> g;
+  for (int k = 0; k < kNumVars; ++k) g[k] = F[k].d[0];
+  return g;
+}
+
+/// The second difference of dF/ds about s0 with step h: it tends to d3F/ds3 where the flux is
+/// smooth, and grows like 1/h or faster across a switch, where dF/ds has a corner or a jump.
+Cons<double> slope_curvature(FluxType t, const FluxPath& path, double s0, double h) {
+  const Cons<double> gp = flux_slope(t, path, s0 + h), g0 = flux_slope(t, path, s0), gm = flux_slope(t, path, s0 - h);
+  Cons<double> r;
+  for (int k = 0; k < kNumVars; ++k) r[k] = (gp[k] - 2.0 * g0[k] + gm[k]) / (h * h);
+  return r;
+}
+
+double diff_norm(const Cons<double>& a, const Cons<double>& b) {
+  double m = 0.0;
+  for (int k = 0; k < kNumVars; ++k) m = std::max(m, std::abs(a[k] - b[k]));
+  return m;
+}
+
+// A contact and shear layer moving at s through the face: the same normal velocity and
+// pressure, different densities and tangential velocities. Every wave speed but w = s is far
+// from zero, and the Roe average and Osher's contact speed are both exactly s.
+Cons<Dual<1>> contact_left(const Dual<1>& s) { return dual_state(1.0, s, 0.3, 1.0); }
+Cons<Dual<1>> contact_right(const Dual<1>& s) { return dual_state(0.6, s, -0.2, 1.0); }
+
+// An acoustic jump at normal velocities s +- 0.1 with one density: the Roe-averaged velocity is
+// s and its sound speed kSonicS = sqrt(gamma pbar + (gamma - 1) 0.1^2 / 2) whatever s.
+Cons<Dual<1>> sonic_left(const Dual<1>& s) { return dual_state(1.0, s + 0.1, 0.0, 1.0); }
+Cons<Dual<1>> sonic_right(const Dual<1>& s) { return dual_state(1.0, s - 0.1, 0.0, 1.2); }
+const double kSonicS = std::sqrt(kGamma * 1.1 + 0.5 * kGm1 * 0.01);
+
+}  // namespace
+
+TEST(RoeSmoothFlux, ItsSlopeIsSmoothWhereOsherAndRoeSwitch) {
+  const FluxPath contact{contact_left, contact_right}, sonic{sonic_left, sonic_right};
+  // Where the sharp fluxes switch: the contact speed through 0 (both); the edge of Harten's fix,
+  // |w - c| = 0.1 (|w| + c), on Roe's u - c wave; the left state's sonic point, where Osher's
+  // u - c subpath starts to hold one.
+  const double harten_edge = kSonicS * 0.9 / 1.1;
+  const double osher_sonic = std::sqrt(kGamma) - 0.1;
+  const struct {
+    const FluxPath& path;
+    double s0;
+    FluxType sharp;
+    const char* what;
+  } points[] = {{contact, 0.0, FluxType::Osher, "contact at w = 0"},
+                {contact, 0.0, FluxType::Roe, "contact at w = 0"},
+                {sonic, harten_edge, FluxType::Roe, "edge of Harten's fix"},
+                {sonic, osher_sonic, FluxType::Osher, "left state sonic"}};
+  const double h = 0.02;  // the smoothing width is entropy_fix c ~ 0.12
+  for (const auto& pt : points) {
+    // The smooth flux: the second differences of the slope converge at order 2 in h.
+    const Cons<double> c1 = slope_curvature(FluxType::RoeSmooth, pt.path, pt.s0, h);
+    const Cons<double> c2 = slope_curvature(FluxType::RoeSmooth, pt.path, pt.s0, h / 2);
+    const Cons<double> c4 = slope_curvature(FluxType::RoeSmooth, pt.path, pt.s0, h / 4);
+    const double order = std::log2(diff_norm(c1, c2) / diff_norm(c2, c4));
+    EXPECT_NEAR(order, 2.0, 0.15) << pt.what;
+    // The sharp flux switches there: the same second differences grow as h shrinks, by 4 for a
+    // corner in the slope (1/h: Harten's edge, Osher's sonic point) and 16 for a jump (1/h^2:
+    // the contact).
+    const double grow = max_abs(slope_curvature(pt.sharp, pt.path, pt.s0, h / 4)) /
+                        max_abs(slope_curvature(pt.sharp, pt.path, pt.s0, h));
+    EXPECT_GT(grow, 3.0) << flux_name(pt.sharp) << ", " << pt.what;
+  }
+}
+
+TEST(RoeSmoothFlux, DiffersFromTheUpwindFluxAsTheSquareOfItsSmoothingWidth) {
+  // Supersonic relative to the face every |lam| >= 0.6 c, where sqrt(lam^2 + d^2) - |lam| ~
+  // d^2 / (2 |lam|): halving entropy_fix divides the distance from the upwind flux by 4.
+  Rng rng(12);
+  for (int i = 0; i < 100; ++i) {
+    const FaceGeom f = rng.moving_face();
+    const double sign = (i % 2 == 0) ? 1.0 : -1.0;
+    const Cons<double> UL = random_mach_state(rng, f, sign, 1.6, 2.5);
+    const Cons<double> UR = random_mach_state(rng, f, sign, 1.6, 2.5);
+    const Cons<double> upwind = physical_flux(sign > 0 ? UL : UR, f);
+    const double e1 = rel_diff(roe_flux(UL, UR, f, 0.1, true), upwind);
+    const double e2 = rel_diff(roe_flux(UL, UR, f, 0.05, true), upwind);
+    EXPECT_NEAR(std::log2(e1 / e2), 2.0, 0.1) << "case " << i;
+    EXPECT_LT(e1, 0.05) << "case " << i;
   }
 }
 

@@ -105,7 +105,7 @@ TEST(FreeStream, PreservedOnMovingDeformingMultiblockGrid) {
   }
   std::vector<std::vector<Vec3>> vel;
   for (const auto& b : g.blocks) vel.push_back(velocities(b));
-  for (const FluxType flux : {FluxType::Osher, FluxType::Roe})
+  for (const FluxType flux : {FluxType::Osher, FluxType::Roe, FluxType::RoeSmooth})
     for (int order : {1, 2}) {
       FlowOptions o;
       o.mach = 0.8;

@@ -126,7 +126,8 @@ TEST_P(JacobianTest, DualNumberProductMatchesTheAssembledJacobian) {
 }
 
 INSTANTIATE_TEST_SUITE_P(FluxesAndOrders, JacobianTest,
-                         ::testing::Combine(::testing::Values(FluxType::Osher, FluxType::Roe), ::testing::Values(1, 2)));
+                         ::testing::Combine(::testing::Values(FluxType::Osher, FluxType::Roe, FluxType::RoeSmooth),
+                                            ::testing::Values(1, 2)));
 
 TEST(Jacobian, MatrixFreeProductMatchesExactSecondOrderJacobian) {
   FlowOptions o;

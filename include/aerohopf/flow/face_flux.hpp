@@ -41,7 +41,7 @@ Cons<T> face_flux_prim(const Cons<T>& PL2, const Cons<T>& PL1, const Cons<T>& PR
   if (kind == FaceKind::WallLeft) return wall_flux(to_conserved(muscl_face(PR2, PR1, PL1, m)), f, false);
   const Cons<T> UL = to_conserved(muscl_face(PL2, PL1, PR1, m));
   const Cons<T> UR = to_conserved(muscl_face(PR2, PR1, PL1, m));
-  return numerical_flux(o.flux, UL, UR, f);
+  return numerical_flux(o.flux, UL, UR, f, o.entropy_fix);
 }
 
 /// Numerical flux from conserved stencil states, either order.
@@ -51,7 +51,7 @@ Cons<T> face_flux(const Cons<T>& UL2, const Cons<T>& UL1, const Cons<T>& UR1, co
   if (o.order == 1) {
     if (kind == FaceKind::WallRight) return wall_flux(UL1, f, true);
     if (kind == FaceKind::WallLeft) return wall_flux(UR1, f, false);
-    return numerical_flux(o.flux, UL1, UR1, f);
+    return numerical_flux(o.flux, UL1, UR1, f, o.entropy_fix);
   }
   return face_flux_prim(to_primitive(UL2), to_primitive(UL1), to_primitive(UR1), to_primitive(UR2), f, o, kind);
 }

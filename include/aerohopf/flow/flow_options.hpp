@@ -19,7 +19,7 @@ struct FlowOptions {
   /// limited. 1e-6 made the limiter so steep near the stagnation point of a thin leading edge
   /// that Newton's method cycled there (AGARD coarse, M 0.96); 1e-4 converges 10 orders.
   double limiter_eps = 1e-4;
-  double entropy_fix = 0.1;    ///< Roe only: Harten's delta as a fraction of |u| + c
+  double entropy_fix = 0.1;    ///< Roe fluxes: delta as a fraction of |u| + c (roe) or of c (roe-smooth)
   double x_moment = 0.25;      ///< moment reference point (grid units)
   double z_moment = 0.0;
   double reference_area = 0.0; ///< 0: computed (projected wall area / 2, per unit symmetry)

@@ -1,7 +1,8 @@
 #pragma once
 // Roe's approximate Riemann solver for the convective flux through a moving face, with Harten's
-// entropy fix on the acoustic waves. The ALE Jacobian is A.n - vf I: the same eigenvectors as
-// on a fixed face, eigenvalues shifted by the face speed. Header-only template on the scalar.
+// entropy fix on the acoustic waves, or (the smooth variant) with every wave speed's modulus
+// smoothed. The ALE Jacobian is A.n - vf I: the same eigenvectors as on a fixed face, eigenvalues
+// shifted by the face speed. Header-only template on the scalar.
 #include <array>
 #include <cmath>
 
@@ -13,8 +14,15 @@ namespace aerohopf::flow {
 /// Roe flux through the moving face f: F = (F_ALE(UL) + F_ALE(UR))/2 - |S|/2 sum_k |lam_k|
 /// alpha_k r_k, lam = (w - c, w, w, w, w + c) with w = u.n - q/|S| at the Roe average; on the
 /// acoustic waves |lam| -> (lam^2 + d^2)/(2d) for |lam| < d = entropy_fix (|w| + c).
+///
+/// smooth: on every wave |lam| -> sqrt(lam^2 + d^2) with d = entropy_fix c. The flux is then
+/// infinitely differentiable in UL and UR: no switch where a wave speed changes sign (a sonic
+/// point, or w = 0 where the flow runs along the face), and none at |lam| = d. Harten's fix and
+/// Osher's path are only once differentiable there, so the Jacobian A(w) of a residual built on
+/// them has corners in w, and so does a Hopf curve, which is defined through A(w).
 template <class T, class G>
-Cons<T> roe_flux(const Cons<T>& UL, const Cons<T>& UR, const FaceGeomT<G>& f, double entropy_fix = 0.1) {
+Cons<T> roe_flux(const Cons<T>& UL, const Cons<T>& UR, const FaceGeomT<G>& f, double entropy_fix = 0.1,
+                 bool smooth = false) {
   using std::abs;
   using std::sqrt;
   constexpr double gm1 = kGamma - 1.0;
@@ -49,14 +57,23 @@ Cons<T> roe_flux(const Cons<T>& UL, const Cons<T>& UR, const FaceGeomT<G>& f, do
 
   // Harten's fix keeps the acoustic dissipation from vanishing at sonic points, which would
   // let an expansion shock through.
-  const T delta = entropy_fix * (abs(w) + c);
-  const auto fixed = [&](const T& lam) {
-    const T a = abs(lam);
-    return a < delta ? T((lam * lam + delta * delta) / (2.0 * delta)) : a;
-  };
-  const T l_minus = fixed(w - c);
-  const T l_plus = fixed(w + c);
-  const T l_0 = abs(w);
+  T l_minus, l_plus, l_0;
+  if (smooth) {
+    const T d2 = (entropy_fix * entropy_fix) * (c * c);
+    const auto modulus = [&](const T& lam) { return T(sqrt(lam * lam + d2)); };
+    l_minus = modulus(w - c);
+    l_plus = modulus(w + c);
+    l_0 = modulus(w);
+  } else {
+    const T delta = entropy_fix * (abs(w) + c);
+    const auto fixed = [&](const T& lam) {
+      const T a = abs(lam);
+      return a < delta ? T((lam * lam + delta * delta) / (2.0 * delta)) : a;
+    };
+    l_minus = fixed(w - c);
+    l_plus = fixed(w + c);
+    l_0 = abs(w);
+  }
 
   // Shear waves: the tangential velocity jump, carried at speed w like the entropy wave.
   const std::array<T, 3> dut = {du[0] - dun * n[0], du[1] - dun * n[1], du[2] - dun * n[2]};
