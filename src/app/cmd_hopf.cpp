@@ -182,6 +182,8 @@ stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDyna
         stability::bracket_hopf(dyn, w0, p, k, values, shifts, hc.eig, [&](const stability::SweepPoint& s) {
           spdlog::info("sweep {} = {:.6g}: critical eigenvalue {:.5e} {:+.5e}i", name, s.mu, s.critical.real(),
                        s.critical.imag());
+          for (const std::complex<double>& z : s.spectrum)
+            spdlog::debug("  eigenvalue found {:.6e} {:+.6e}i", z.real(), z.imag());
           sweep << fmt::format("{:.10g},{:.10e},{:.10e}\n", s.mu, s.critical.real(), s.critical.imag());
         });
     write_text_atomically(out + "/sweep.csv", sweep.str());

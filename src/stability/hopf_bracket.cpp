@@ -21,6 +21,7 @@ HopfBracket bracket_hopf(const DynamicalSystem& sys, const std::vector<double>& 
     pt.mu = mus[i];
     pt.found = cp.found;
     if (cp.found) pt.critical = cp.critical.value;
+    for (const RitzPair& r : cp.spectrum) pt.spectrum.push_back(r.value);
     out.sweep.push_back(pt);
     if (progress) progress(pt);
     if (!cp.found) {

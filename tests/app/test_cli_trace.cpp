@@ -189,6 +189,52 @@ TEST_P(CliTraceIsogai, ArclengthPointsAreHopfPointsOfTheReducedForm) {
 
 INSTANTIATE_TEST_SUITE_P(Methods, CliTraceIsogai, ::testing::Values("arclength", "sequenced"));
 
+namespace {
+
+/// The FSI column's second differences along a natural-step trace of the Isogai 33 x 17 slab over
+/// M 0.8285-0.8300 in steps of 1e-4 (the bottom of the transonic dip), with the given flux.
+std::vector<double> isogai_dip_second_differences(const std::string& flux) {
+  const std::string dir = scratch_dir("cli_trace_isogai_dip_" + flux);
+  std::string out;
+  EXPECT_EQ(run_cli("trace " + source_path("examples/isogai/isogai.toml") + " --out " + dir +
+                        " --set grid.n_around=33 --set grid.n_normal=17 --set flow.flux=" + flux +
+                        " --set trace.method=natural --set trace.mach_start=0.8285 --set trace.mach_end=0.8300"
+                        " --set trace.mach_step=0.0001 --set trace.min_step=0.0001 --set trace.max_step=0.0001"
+                        " --set hopf.sweep_start=0.5 --set hopf.sweep_end=1.5",
+                    &out),
+            0)
+      << out;
+  const auto rows = read_csv(dir + "/boundary.csv");
+  EXPECT_EQ(rows.size(), 17u) << out;  // header and 16 points
+  if (rows.size() < 4) return {};
+  const std::size_t f = aerohopf::testing::csv_column(rows[0], "fsi");
+  std::vector<double> d2;
+  for (std::size_t i = 2; i + 1 < rows.size(); ++i)
+    d2.push_back(std::stod(rows[i + 1][f]) - 2.0 * std::stod(rows[i][f]) + std::stod(rows[i - 1][f]));
+  return d2;
+}
+
+}  // namespace
+
+TEST(CliTraceIsogai, TheSmoothRoeFluxGivesASmoothBoundaryWhereOsherHasCorners) {
+  // At the bottom of the dip the boundary has a minimum in FSI. A smooth curve sampled every 1e-4
+  // in M has nearly equal second differences there; a corner shows as one or two far larger.
+  // Measured: roe-smooth 0.076e-3 to 0.099e-3, all positive; Osher 0.49e-3 at M 0.8290 and 0.8291
+  // and -0.06e-3 to 0.13e-3 elsewhere, 7 times the median (its flux switches make A(w), and so
+  // the Hopf curve, only piecewise smooth).
+  const std::vector<double> smooth = isogai_dip_second_differences("roe-smooth");
+  const std::vector<double> osher = isogai_dip_second_differences("osher");
+  ASSERT_EQ(smooth.size(), 14u);
+  ASSERT_EQ(osher.size(), 14u);
+  const auto [smin, smax] = std::minmax_element(smooth.begin(), smooth.end());
+  EXPECT_GT(*smin, 0.0);
+  EXPECT_LT(*smax / *smin, 1.5);
+  std::vector<double> oabs;
+  for (double d : osher) oabs.push_back(std::abs(d));
+  std::sort(oabs.begin(), oabs.end());
+  EXPECT_GT(oabs.back() / oabs[oabs.size() / 2], 3.0);  // the largest against the median
+}
+
 TEST(CliTrace, IncidenceSequencedAndCoupledArclengthReachTheSamePoint) {
   // AGARD tiny at 1 deg (the asymmetric case: the static aeroelastic equilibrium moves with mu),
   // one step from M 0.60 to 0.62 by each arclength variant: fully coupled (the full Hopf system)

@@ -16,6 +16,7 @@ struct SweepPoint {
   double mu = 0.0;
   bool found = false;
   std::complex<double> critical;  ///< the critical eigenvalue at mu (Im > 0)
+  std::vector<std::complex<double>> spectrum;  ///< every distinct eigenvalue found, nearest the axis first
 };
 
 struct HopfBracket {
