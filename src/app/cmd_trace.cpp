@@ -42,6 +42,11 @@ struct TraceCase {
   double max_change = 0.1;  ///< relative change of the Hopf parameter or frequency per step above which a point is a jump
   bool arclength = false;   ///< pseudo-arclength in (M, mu); else natural steps in M
   bool sequenced = false;   ///< arclength with the sequenced corrector (equilibrium, then Hopf); else fully coupled
+  /// Arclength: the Mach number's unit in the step length and the secant's turn (0: mach_start).
+  /// The Hopf parameter's and frequency's units are their first point's values. A boundary whose
+  /// features are narrow in Mach (the Isogai dip: a peak 0.003 wide) wants a smaller unit, or it
+  /// looks like a spike whose tip only steps of 1e-5 get round.
+  double mach_scale = 0.0;
   double warm_cfl = 1000.0;  ///< steady.cfl_start for a steady flow started from the previous point's
   /// The natural steps' warm steady solves: 2, straight on the second-order residual; 1, through
   /// the first-order start-up, which moves the flow to the first-order solution and so throws
@@ -75,6 +80,7 @@ TraceCase read_trace_case(const CaseFile& cf) {
   t.step = s.get_double("mach_step", t.step, 1e-6, 1.0);
   t.min_step = s.get_double("min_step", std::min(t.min_step, t.step), 1e-8, t.step);
   t.max_step = s.get_double("max_step", std::max(t.max_step, t.step), t.step, 1.0);
+  t.mach_scale = s.get_double("mach_scale", t.mach_scale, 0.0, 10.0);
   t.target_newton_steps = s.get_int("target_newton_steps", t.target_newton_steps, 1, 50);
   t.max_points = s.get_int("max_points", t.max_points, 1, 100000);
   t.max_change = s.get_double("max_change", t.max_change, 1e-6, 10.0);
@@ -646,9 +652,10 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
   o.k_mu = k;
   o.k_lambda = 2;
   o.lambda_end = t.mach_end;
-  o.ds0 = t.step / t.mach_start;
-  o.ds_min = t.min_step / t.mach_start;
-  o.ds_max = t.max_step / t.mach_start;
+  const double mach_unit = t.mach_scale > 0.0 ? t.mach_scale : t.mach_start;
+  o.ds0 = t.step / mach_unit;
+  o.ds_min = t.min_step / mach_unit;
+  o.ds_max = t.max_step / mach_unit;
   o.target_newton_steps = t.target_newton_steps;
   o.max_points = t.max_points;
   const std::string ck = out + "/checkpoint/trace.json";
@@ -675,7 +682,7 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
     if (!hc.full_form) start.w = model.system(t.mach_start)->rest_state(&s.wf);  // the full form has its own
     p[0] = p2[0];
     p[1] = p2[1];
-    o.scale[0] = t.mach_start;
+    o.scale[0] = mach_unit;
     o.scale[1] = std::abs(start.mu);
     o.scale[2] = std::abs(start.omega);
   }

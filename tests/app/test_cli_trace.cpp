@@ -191,6 +191,12 @@ INSTANTIATE_TEST_SUITE_P(Methods, CliTraceIsogai, ::testing::Values("arclength",
 
 namespace {
 
+std::string fmt_sweep(double lo, double hi) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, " --set hopf.sweep_start=%.12g --set hopf.sweep_end=%.12g", lo, hi);
+  return buf;
+}
+
 /// The FSI column's second differences along a natural-step trace of the Isogai 33 x 17 slab over
 /// M 0.8285-0.8300 in steps of 1e-4 (the bottom of the transonic dip), with the given flux.
 std::vector<double> isogai_dip_second_differences(const std::string& flux) {
@@ -233,6 +239,62 @@ TEST(CliTraceIsogai, TheSmoothRoeFluxGivesASmoothBoundaryWhereOsherHasCorners) {
   for (double d : osher) oabs.push_back(std::abs(d));
   std::sort(oabs.begin(), oabs.end());
   EXPECT_GT(oabs.back() / oabs[oabs.size() / 2], 3.0);  // the largest against the median
+}
+
+TEST(CliTraceIsogai, TheArclengthTraceFollowsTheFoldInMachOntoTheUpperBoundary) {
+  // Isogai case A on the 33 x 17 slab with the smooth Roe flux, pseudo-arclength from M 0.8845 on
+  // the steep rise beyond the dip, with Mach's unit 0.01 (trace.mach_scale). The boundary turns
+  // back in Mach at about M 0.8858, FSI 1.07 (measured), onto an upper boundary above which the
+  // section is stable again. The trace must go round that fold: Mach rises to a maximum, then falls
+  // while the FSI keeps rising. Its last point, on the upper boundary, against a fresh `hopf`
+  // there (Arnoldi start bracketing that point's speed only, since below it lies the lower
+  // boundary at the same Mach): two routes to one point.
+  const std::string isogai = source_path("examples/isogai/isogai.toml") +
+                             " --set grid.n_around=33 --set grid.n_normal=17 --set flow.flux=roe-smooth";
+  const std::string dir = scratch_dir("cli_trace_isogai_fold");
+  std::string out;
+  ASSERT_EQ(run_cli("trace " + isogai + " --out " + dir +
+                        " --set trace.method=arclength --set trace.mach_start=0.8845 --set trace.mach_end=0.92"
+                        " --set trace.mach_step=0.0005 --set trace.min_step=1e-7 --set trace.max_step=0.005"
+                        " --set trace.mach_scale=0.01 --set trace.max_points=20"
+                        " --set hopf.sweep_start=0.5 --set hopf.sweep_end=1.6 --set hopf.sweep_points=12",
+                    &out),
+            0)
+      << out;
+  const auto rows = read_csv(dir + "/boundary.csv");
+  ASSERT_EQ(rows.size(), 21u) << out;
+  const auto col = [&](const std::string& name) { return aerohopf::testing::csv_column(rows[0], name); };
+  std::size_t top = 1;  // the row of the largest Mach number
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (std::stod(rows[i][col("mach")]) > std::stod(rows[top][col("mach")])) top = i;
+    if (i > 1) {
+      EXPECT_GT(std::stod(rows[i][col("fsi")]), std::stod(rows[i - 1][col("fsi")])) << "row " << i;
+    }
+  }
+  const double m_top = std::stod(rows[top][col("mach")]);
+  const std::vector<std::string>& last = rows.back();
+  const double m_last = std::stod(last[col("mach")]), r = std::stod(last[col("speed_ratio")]),
+               omega = std::stod(last[col("omega")]);
+  std::printf("fold at M %.6f (row %zu, FSI %s); last point M %.6f, FSI %s\n", m_top, top, rows[top][col("fsi")].c_str(),
+              m_last, last[col("fsi")].c_str());
+  EXPECT_GT(top, 1u);
+  EXPECT_LT(top, rows.size() - 3);  // the fold lies inside the trace, with points beyond it
+  EXPECT_NEAR(m_top, 0.8858, 0.001);
+  EXPECT_LT(m_last, m_top - 2e-4);  // back in Mach
+  EXPECT_GT(std::stod(last[col("fsi")]), 1.2);
+  const std::string hdir = scratch_dir("cli_trace_isogai_fold_hopf");
+  ASSERT_EQ(run_cli("hopf " + isogai + " --out " + hdir + " --set flow.mach=" + last[col("mach")] +
+                        " --set hopf.start=arnoldi --set hopf.sweep_points=3" +
+                        fmt_sweep(0.97 * r, 1.03 * r),
+                    &out),
+            0)
+      << out;
+  std::ifstream in(hdir + "/hopf.json");
+  const nlohmann::json h = nlohmann::json::parse(in);
+  // The crossing is slow here (Re lambda moves 8e-3 per unit U/U_ref), so the solves' 1e-10 in
+  // the residual allows a few 1e-8 in the speed ratio (measured: 3.7e-8).
+  EXPECT_NEAR(h["speed_ratio"].get<double>(), r, 2e-7 * r);
+  EXPECT_NEAR(h["omega"].get<double>(), omega, 2e-7 * omega);
 }
 
 TEST(CliTrace, IncidenceSequencedAndCoupledArclengthReachTheSamePoint) {
