@@ -308,7 +308,9 @@ Outcome correct(const DynamicalSystem& sys, const std::vector<double>& p, const 
     prob.setup = [&](const double* u) { ex.setup(u); };
     prob.precondition = [&](const double*, const double* r, double* z) { ex.precondition(r, z); };
     sun::Context ctx;
-    const NewtonResult nr = newton_krylov(ctx, x, prob, extended_newton(o.hopf.newton, ex.size() - 1));
+    // Past stalls as the Hopf solver's Newton (Isogai 33 x 17 near the sharp minimum at M 0.8839:
+    // correctors stopped at 1.1e-10 to 9e-10 on a step below step_tol, with 1e-10 asked).
+    const NewtonResult nr = newton_krylov_past_stalls(ctx, x, prob, extended_newton(o.hopf.newton, ex.size() - 1));
     out.pt = ex.unpack(x);
     out.pt.newton_steps = nr.iterations;
     out.pt.linear_iterations = nr.linear_iterations;

@@ -135,34 +135,13 @@ HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const H
       prob.precondition = [&](const double*, const double* r, double* z) { op.precondition(r, z); };
       prob.precondition_in_place = options.form == HopfForm::Reduced;  // HopfOperator::precondition
       sun::Context ctx;
-      NewtonResult nr = newton_krylov(ctx, u, prob, att.newton);
+      // Continued past stalls (newton_krylov_past_stalls): the step still needed can be below
+      // step_tol when the start is already that close (the p-k start matches the Hopf point to
+      // 1e-8). AGARD coarse: M 0.678 stalled at 2.2e-10, M 0.5 at 1.5e-7 after one step of 9e-11.
+      const NewtonResult nr = newton_krylov_past_stalls(ctx, u, prob, att.newton);
       out.newton_steps = nr.iterations;
       out.linear_iterations = nr.linear_iterations_per_step;
       out.residual_history = nr.residual_history;
-      // A stop on a step below step_tol with the residual still above ftol, or at ftol after a step
-      // above step_tol, continues from that point, with linear solves to 1e-4, while each
-      // continuation at least halves the residual.
-      // The step still needed can be below step_tol when the start is already that close (the
-      // p-k start matches the Hopf point to 1e-8), and the Eisenstat-Walker forcing term after a
-      // stalled step is near 1, so a plain restart takes one loose step and stalls again. AGARD
-      // coarse: M 0.678 stalled at 2.2e-10, M 0.5 at 1.5e-7 after one step of 9e-11.
-      double before = nr.final_residual;
-      for (int more = 0; more < 4 && !nr.converged && (nr.flag == KIN_STEP_LT_STPTOL || nr.flag == KIN_SUCCESS);
-           ++more) {
-        if (more > 0 && !(nr.final_residual < 0.5 * before)) break;
-        before = nr.final_residual;
-        NewtonOptions tight = att.newton;
-        tight.forcing = NewtonOptions::Forcing::Constant;
-        tight.eta = 1e-4;
-        tight.stop_at_ftol = false;  // from a point already at ftol: at least one more step
-        nr = newton_krylov(ctx, u, prob, tight);
-        out.newton_steps += nr.iterations;
-        out.linear_iterations.insert(out.linear_iterations.end(), nr.linear_iterations_per_step.begin(),
-                                     nr.linear_iterations_per_step.end());
-        if (nr.residual_history.size() > 1)  // its first entry is the stalled point's, already there
-          out.residual_history.insert(out.residual_history.end(), nr.residual_history.begin() + 1,
-                                      nr.residual_history.end());
-      }
       op.unpack(u, out);
       why = nr.converged ? verify(sys, p, options, out) : nr.message;
       if (nr.converged && why.empty()) {

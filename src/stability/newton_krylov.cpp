@@ -319,4 +319,32 @@ NewtonResult newton_krylov(sun::Context& ctx, std::vector<double>& u, const Newt
   return result;
 }
 
+NewtonResult newton_krylov_past_stalls(sun::Context& ctx, std::vector<double>& u, const NewtonProblem& problem,
+                                       const NewtonOptions& options, int retries) {
+  NewtonResult total = newton_krylov(ctx, u, problem, options);
+  double before = total.final_residual;
+  for (int more = 0; more < retries && !total.converged && (total.flag == KIN_STEP_LT_STPTOL || total.flag == KIN_SUCCESS);
+       ++more) {
+    if (more > 0 && !(total.final_residual < 0.5 * before)) break;
+    before = total.final_residual;
+    NewtonOptions tight = options;
+    tight.forcing = NewtonOptions::Forcing::Constant;
+    tight.eta = 1e-4;
+    tight.stop_at_ftol = false;  // from a point already at ftol: at least one more step
+    NewtonResult nr = newton_krylov(ctx, u, problem, tight);
+    nr.iterations += total.iterations;
+    nr.linear_iterations += total.linear_iterations;
+    nr.residual_evals += total.residual_evals;
+    nr.setups += total.setups;
+    nr.linear_iterations_per_step.insert(nr.linear_iterations_per_step.begin(), total.linear_iterations_per_step.begin(),
+                                         total.linear_iterations_per_step.end());
+    // The new history's first entry is the stalled point's, already in the old one.
+    std::vector<double> history = total.residual_history;
+    if (nr.residual_history.size() > 1) history.insert(history.end(), nr.residual_history.begin() + 1, nr.residual_history.end());
+    nr.residual_history = std::move(history);
+    total = std::move(nr);
+  }
+  return total;
+}
+
 }  // namespace aerohopf::stability

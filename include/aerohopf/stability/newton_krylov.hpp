@@ -67,6 +67,16 @@ struct NewtonResult {
 NewtonResult newton_krylov(aerohopf::sundials::Context& ctx, std::vector<double>& u, const NewtonProblem& problem,
                            const NewtonOptions& options = {});
 
+/// newton_krylov, continued past stalls: a stop on a step below step_tol with the residual still
+/// above ftol, or at ftol after a step above step_tol, goes on from that point with linear solves
+/// to 1e-4 and at least one more step, up to `retries` times while each run at least halves the
+/// residual. The Eisenstat-Walker forcing term after a stalled step is near 1, so a plain restart
+/// would take one loose step and stall again. Iteration counts and the histories are summed over
+/// the runs; the flag and message are the last run's.
+NewtonResult newton_krylov_past_stalls(aerohopf::sundials::Context& ctx, std::vector<double>& u,
+                                       const NewtonProblem& problem, const NewtonOptions& options = {},
+                                       int retries = 4);
+
 /// KINSOL's name for a KINSol return flag.
 const char* kinsol_flag_name(int flag);
 
