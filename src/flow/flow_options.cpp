@@ -18,7 +18,8 @@ FlowOptions read_flow_options(const Section& s) {
   o.entropy_fix = s.get_double("entropy_fix", o.entropy_fix, 0.0, 1.0);
   // sqrt(lam^2 + d^2) with d = 0 is |lam| again, with no derivative at lam = 0.
   if (o.flux == FluxType::RoeSmooth && !(o.entropy_fix > 0.0))
-    fail("{}: flux = \"roe-smooth\" needs entropy_fix > 0 (the smoothing width, a fraction of c)", s.where("entropy_fix"));
+    fail("{}: flux = \"roe-smooth\" needs entropy_fix > 0 (the smoothing width, a fraction of c)",
+         s.where("entropy_fix"));
   o.x_moment = s.get_double("x_moment", o.x_moment);
   o.z_moment = s.get_double("z_moment", o.z_moment);
   o.reference_area = s.get_double("reference_area", o.reference_area, 0.0, 1e12);

@@ -2,6 +2,7 @@
 // errors for bad flow input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -46,7 +47,10 @@ TEST(CliSteady, BadFlowInputIsAOneLineError) {
   EXPECT_NE(out.find("flow.mach"), std::string::npos) << out;
   EXPECT_NE(out.find("out of range"), std::string::npos) << out;
   EXPECT_EQ(run_cli(c + "--set flow.flux=hllc", &out), 2);
-  EXPECT_NE(out.find("osher, roe"), std::string::npos) << out;
+  EXPECT_NE(out.find("osher, roe, roe-smooth"), std::string::npos) << out;
+  EXPECT_EQ(run_cli(c + "--set flow.flux=roe-smooth --set flow.entropy_fix=0", &out), 2);
+  EXPECT_NE(out.find("needs entropy_fix > 0"), std::string::npos) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
   EXPECT_EQ(run_cli(c + "--set steady.bogus=1", &out), 2);
   EXPECT_NE(out.find("steady.bogus"), std::string::npos) << out;
   EXPECT_EQ(run_cli(c + "--set steady.preconditioner_precision=half", &out), 2);

@@ -12,14 +12,15 @@ namespace aerohopf::flow {
 
 enum class FluxType { Osher, Roe, RoeSmooth };
 
-/// "osher" -> Osher, "roe" -> Roe, "roe-smooth" -> RoeSmooth; anything else throws aerohopf::Error listing the names.
+/// "osher" -> Osher, "roe" -> Roe, "roe-smooth" -> RoeSmooth; anything else throws
+/// aerohopf::Error listing the names.
 FluxType parse_flux(const std::string& name);
 
 /// The name parse_flux accepts for t.
 const char* flux_name(FluxType t);
 
 /// F(UL, UR; S, q) of the chosen type; F(U, U) = physical_flux(U, f) for every type.
-/// entropy_fix is the Roe fluxes' delta as a fraction of the sound speed (FlowOptions).
+/// entropy_fix: the Roe fluxes' delta (FlowOptions::entropy_fix; Osher has none).
 template <class T, class G>
 Cons<T> numerical_flux(FluxType type, const Cons<T>& UL, const Cons<T>& UR, const FaceGeomT<G>& f,
                        double entropy_fix = 0.1) {
