@@ -2,7 +2,9 @@
 // boundary.csv columns, the traced point at M 0.96 against a Hopf point found from scratch there
 // (continuation from M 0.90 against a fresh p-k start: two routes to the same point), and a trace
 // killed (SIGKILL) after its second checkpoint and resumed, which must give the same rows; and the
-// sequenced arclength trace's point at M 0.94 against the natural steps' one.
+// sequenced arclength trace's point at M 0.94 against the natural steps' one. On the Isogai slab:
+// the arclength points against fresh Hopf points, the smooth Roe flux's smooth boundary against
+// Osher's corners, and the trace round the fold in Mach at M 0.8858.
 #include <gtest/gtest.h>
 
 #include <algorithm>
