@@ -10,7 +10,7 @@ FlowOptions read_flow_options(const Section& s) {
   FlowOptions o;
   o.mach = s.get_double("mach", o.mach, 1e-3, 20.0);
   o.alpha_deg = s.get_double("alpha_deg", o.alpha_deg, -30.0, 30.0);
-  const std::string flux = s.get_choice("flux", "osher", {"osher", "roe", "roe-smooth"});
+  const std::string flux = s.get_choice("flux", "osher", flux_names());
   o.flux = parse_flux(flux);
   o.order = s.get_int("order", o.order, 1, 2);
   o.kappa = s.get_double("kappa", o.kappa, -1.0, 1.0);

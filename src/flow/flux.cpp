@@ -3,6 +3,7 @@
 #include "aerohopf/flow/flux.hpp"
 
 #include <string>
+#include <vector>
 
 #include "aerohopf/core/error.hpp"
 
@@ -20,14 +21,20 @@ constexpr FluxEntry kFluxes[] = {
 
 std::string accepted_names() {
   std::string s;
-  for (const auto& e : kFluxes) {
+  for (const std::string& name : flux_names()) {
     if (!s.empty()) s += ", ";
-    s += e.name;
+    s += name;
   }
   return s;
 }
 
 }  // namespace
+
+std::vector<std::string> flux_names() {
+  std::vector<std::string> names;
+  for (const auto& e : kFluxes) names.emplace_back(e.name);
+  return names;
+}
 
 FluxType parse_flux(const std::string& name) {
   for (const auto& e : kFluxes)

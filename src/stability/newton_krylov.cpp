@@ -323,8 +323,10 @@ NewtonResult newton_krylov_past_stalls(sun::Context& ctx, std::vector<double>& u
                                        const NewtonOptions& options, int retries) {
   NewtonResult total = newton_krylov(ctx, u, problem, options);
   double before = total.final_residual;
-  for (int more = 0; more < retries && !total.converged && (total.flag == KIN_STEP_LT_STPTOL || total.flag == KIN_SUCCESS);
-       ++more) {
+  const auto stalled = [](const NewtonResult& r) {
+    return !r.converged && (r.flag == KIN_STEP_LT_STPTOL || r.flag == KIN_SUCCESS);
+  };
+  for (int more = 0; more < retries && stalled(total); ++more) {
     if (more > 0 && !(total.final_residual < 0.5 * before)) break;
     before = total.final_residual;
     NewtonOptions tight = options;
@@ -336,11 +338,12 @@ NewtonResult newton_krylov_past_stalls(sun::Context& ctx, std::vector<double>& u
     nr.linear_iterations += total.linear_iterations;
     nr.residual_evals += total.residual_evals;
     nr.setups += total.setups;
-    nr.linear_iterations_per_step.insert(nr.linear_iterations_per_step.begin(), total.linear_iterations_per_step.begin(),
-                                         total.linear_iterations_per_step.end());
+    std::vector<long>& per_step = nr.linear_iterations_per_step;
+    per_step.insert(per_step.begin(), total.linear_iterations_per_step.begin(), total.linear_iterations_per_step.end());
     // The new history's first entry is the stalled point's, already in the old one.
     std::vector<double> history = total.residual_history;
-    if (nr.residual_history.size() > 1) history.insert(history.end(), nr.residual_history.begin() + 1, nr.residual_history.end());
+    if (nr.residual_history.size() > 1)
+      history.insert(history.end(), nr.residual_history.begin() + 1, nr.residual_history.end());
     nr.residual_history = std::move(history);
     total = std::move(nr);
   }

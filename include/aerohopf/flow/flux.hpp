@@ -3,6 +3,7 @@
 // by name, and the face loop calls numerical_flux, a switch that inlines the chosen kernel
 // (no virtual call per face). Kernels are templates on the scalar (double or Dual<N>).
 #include <string>
+#include <vector>
 
 #include "aerohopf/flow/gas.hpp"
 #include "aerohopf/flow/osher_flux.hpp"
@@ -18,6 +19,9 @@ FluxType parse_flux(const std::string& name);
 
 /// The name parse_flux accepts for t.
 const char* flux_name(FluxType t);
+
+/// Every name parse_flux accepts, in the registry's order (for a case file's choice list).
+std::vector<std::string> flux_names();
 
 /// F(UL, UR; S, q) of the chosen type; F(U, U) = physical_flux(U, f) for every type.
 /// entropy_fix: the Roe fluxes' delta (FlowOptions::entropy_fix; Osher has none).
