@@ -1,5 +1,6 @@
 aerohopf_module(core
   SOURCES core/error.cpp core/atomic_file.cpp core/case_file.cpp core/fpe.cpp core/resources.cpp
+          core/input_file.cpp core/interrupt.cpp core/digest.cpp
   PUBLIC_DEPS Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
 aerohopf_module(grid
@@ -77,8 +78,18 @@ target_link_libraries(aerohopf_all INTERFACE aerohopf::coupling aerohopf::core a
                       aerohopf::structure aerohopf::flow aerohopf::stability aerohopf::timedomain)
 install(TARGETS aerohopf_all EXPORT aerohopfTargets)
 
-add_executable(aerohopf app/main.cpp app/cmd_grid.cpp app/cmd_steady.cpp app/cmd_modes.cpp app/cmd_hopf.cpp app/cmd_trace.cpp app/cmd_transient.cpp app/mach_dynamics.cpp app/plot.cpp)
-target_link_libraries(aerohopf PRIVATE aerohopf::aerohopf CLI11::CLI11 spdlog::spdlog Threads::Threads)
+# The commands, as a library of their own so that tests and fuzz targets reach their readers (the
+# case set-up, the trace checkpoint); not installed.
+add_library(aerohopf_app STATIC app/case_setup.cpp app/cmd_grid.cpp app/cmd_steady.cpp app/cmd_modes.cpp
+            app/cmd_hopf.cpp app/cmd_trace.cpp app/trace_checkpoint.cpp app/cmd_transient.cpp app/mach_dynamics.cpp
+            app/plot.cpp)
+target_include_directories(aerohopf_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
+target_link_libraries(aerohopf_app PUBLIC aerohopf::aerohopf CLI11::CLI11 spdlog::spdlog Threads::Threads)
+aerohopf_warnings(aerohopf_app)
+aerohopf_sanitize(aerohopf_app)
+
+add_executable(aerohopf app/main.cpp)
+target_link_libraries(aerohopf PRIVATE aerohopf_app)
 aerohopf_warnings(aerohopf)
 aerohopf_sanitize(aerohopf)
 install(TARGETS aerohopf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -76,6 +76,7 @@ void run_grid(const GridArgs& a) {
   const grid::GridOptions opts = grid::read_grid_options(cf.section("grid"));
   const auto fmt_p3d = grid::parse_plot3d_format(a.plot3d_format);
   spdlog::info("building grid for {}", a.c.case_file);
+  check_grid_memory(opts, "aerohopf grid", kGridBytesPerPoint);
   const grid::MultiBlockGrid g = grid::build_grid(opts);
   spdlog::info("{} blocks, {} cells, {} points; checking quality", g.blocks.size(), g.cell_count(), g.point_count());
   std::vector<grid::BlockMetrics> metrics;
@@ -83,7 +84,8 @@ void run_grid(const GridArgs& a) {
   const grid::QualityReport q = grid::check_quality(g, metrics);
 
   const std::string out = output_dir(a.c);
-  make_directories(out);
+  start_results(out, {"grid.xyz", "grid.bc.toml", "grid.vtm", "grid", "grid_boundaries.vtm", "grid_boundaries",
+                      "grid.json"});
   grid::write_plot3d(out + "/grid.xyz", g, fmt_p3d);
   grid::write_boundary_file(out + "/grid.bc.toml", g);
   std::string vtm;

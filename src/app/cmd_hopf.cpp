@@ -241,6 +241,12 @@ stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDyna
   return st.guess;
 }
 
+const std::vector<std::string>& hopf_results() {
+  static const std::vector<std::string> files{"hopf.json", "sweep.csv", "sweep.gp", "sweep.png",     "history.csv",
+                                              "mode.csv",  "mode.vtm",  "mode",     "mode_anim.pvd", "mode_anim_*"};
+  return files;
+}
+
 HopfModel load_hopf_model(const CaseFile& cf, const grid::GridOptions& gopts, const flow::FlowOptions& fopts,
                           const HopfCase& hc) {
   HopfModel m;
@@ -481,10 +487,10 @@ void run_hopf(const CaseArgs& a) {
   const flow::SteadyOptions sopts = flow::read_steady_options(cf.section("steady"));
   const HopfCase hc = read_hopf_case(cf);
   const std::string out = output_dir(a);
-  make_directories(out);
-
+  check_grid_memory(gopts, "aerohopf hopf", kHopfBytesPerPoint);
   const HopfModel model = load_hopf_model(cf, gopts, fopts, hc);
   const std::unique_ptr<coupling::AeroelasticSystem> sys = model.system(fopts.mach);
+  start_results(out, hopf_results());
   spdlog::info("hopf: {} model, M = {}, {} flow cells, {} structural dofs; sweeping {} from {} to {}",
                hc.pitch_plunge ? "pitch-plunge" : "wing", fopts.mach, sys->flow().n_cells(), sys->n_modes(),
                hc.sweep_speed ? "the speed ratio" : "mu", hc.start, hc.end);

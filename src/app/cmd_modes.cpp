@@ -10,6 +10,7 @@
 
 #include "aerohopf/core/atomic_file.hpp"
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/core/input_file.hpp"
 #include "aerohopf/core/resources.hpp"
 #include "aerohopf/structure/mode_files.hpp"
 #include "aerohopf/structure/structure_options.hpp"
@@ -71,10 +72,12 @@ void run_modes(const ModesArgs& a) {
   const CaseFile cf = load_case(a.c);
   const structure::StructureOptions so = structure::read_structure_options(cf.section("structure"));
   const std::string out = output_dir(a.c);
-  make_directories(out);
   spdlog::info("structural modes for {} ({})", a.c.case_file,
                so.model == structure::StructureModel::plate_fe ? "plate FE model" : "mode file " + so.mode_file);
   const structure::ModeSet modes = structure::make_mode_set(so);
+  const structure::ModeSet ref = a.reference.empty() ? structure::ModeSet{} : structure::read_tecplot_modes(a.reference);
+  const std::vector<Eigen::Vector3d> at_points = a.at.empty() ? std::vector<Eigen::Vector3d>{} : read_points_csv(a.at);
+  start_results(out, {"modes.json", "modes.csv", "modes.vtp", "modes_at_points.csv", "modes_at_reference_points.csv"});
   nlohmann::json j;
   j["n_modes"] = modes.num_modes();
   j["n_points"] = modes.num_points();
@@ -85,7 +88,6 @@ void run_modes(const ModesArgs& a) {
     spdlog::info("mode {}: {:9.4f} Hz, generalized mass {:.6g} kg m^2", k + 1, modes.frequencies_hz[k],
                  modes.generalized_masses[k]);
   if (!a.reference.empty()) {
-    const structure::ModeSet ref = structure::read_tecplot_modes(a.reference);
     const structure::ModeSet at_ref = structure::interpolate_modes(modes, ref.points);
     structure::ModeSet ref_n = ref;
     structure::truncate_modes(ref_n, std::min(ref.num_modes(), modes.num_modes()));
@@ -100,7 +102,7 @@ void run_modes(const ModesArgs& a) {
     write_csv_modes(out + "/modes_at_reference_points.csv", at_ref);
   }
   if (!a.at.empty()) {
-    write_csv_modes(out + "/modes_at_points.csv", structure::interpolate_modes(modes, read_points_csv(a.at)));
+    write_csv_modes(out + "/modes_at_points.csv", structure::interpolate_modes(modes, at_points));
   }
   structure::write_csv_modes(out + "/modes.csv", modes);
   write_modes_vtp(out + "/modes.vtp", modes);

@@ -47,9 +47,9 @@ void run_steady(const CaseArgs& a) {
   const flow::FlowOptions fopts = flow::read_flow_options(cf.section("flow"));
   const flow::SteadyOptions sopts = flow::read_steady_options(cf.section("steady"));
   const std::string out = output_dir(a);
-  make_directories(out);
-
+  check_grid_memory(gopts, "aerohopf steady", kSteadyBytesPerPoint);
   flow::EulerSystem sys(grid::build_grid(gopts), fopts);
+  start_results(out, {"summary.json", "surface.csv", "history.csv", "flow.vtm", "flow"});
   spdlog::info("steady Euler: M = {}, alpha = {} deg, {} flux, order {}, {} cells", fopts.mach, fopts.alpha_deg,
                flow::flux_name(fopts.flux), fopts.order, sys.n_cells());
   std::vector<double> w(sys.size());

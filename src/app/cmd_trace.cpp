@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <future>
@@ -22,10 +23,12 @@
 
 #include "aerohopf/core/atomic_file.hpp"
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/core/input_file.hpp"
 #include "aerohopf/core/resources.hpp"
 #include "commands.hpp"
 #include "aerohopf/stability/hopf_continuation.hpp"
 #include "hopf_case.hpp"
+#include "trace_checkpoint.hpp"
 #include "mach_dynamics.hpp"
 #include "plot.hpp"
 #include "trace_rules.hpp"
@@ -67,7 +70,7 @@ struct TraceCase {
 };
 
 std::vector<double> same_length(const Section& s, const char* key, std::size_t n) {
-  const std::vector<double> v = s.get_doubles(key, {});
+  const std::vector<double> v = s.get_doubles(key, {}, 0.0, 1e6);
   if (v.size() != n) fail("{}: trace.{} has {} values, its Mach list {}", s.where(key), key, v.size(), n);
   return v;
 }
@@ -93,11 +96,11 @@ TraceCase read_trace_case(const CaseFile& cf) {
       s.get_int("warm_preconditioner_interval", t.warm_preconditioner_interval, 1, 1000);
   t.newton_forcing = s.get_double("newton_forcing", t.newton_forcing, 0.0, 0.5);
   t.flow_ahead = s.get_bool("flow_ahead", default_threads() > 1);
-  t.sos_mach = s.get_doubles("speed_of_sound_mach", {});
+  t.sos_mach = s.get_doubles("speed_of_sound_mach", {}, 0.0, 10.0);
   t.sos_m_s = same_length(s, "speed_of_sound_m_s", t.sos_mach.size());
   for (std::size_t i = 1; i < t.sos_mach.size(); ++i)
     if (!(t.sos_mach[i] > t.sos_mach[i - 1])) fail("{}: trace.speed_of_sound_mach must increase", s.where("speed_of_sound_mach"));
-  t.exp_mach = s.get_doubles("experiment_mach", {});
+  t.exp_mach = s.get_doubles("experiment_mach", {}, 0.0, 10.0);
   t.exp_fsi = same_length(s, "experiment_fsi", t.exp_mach.size());
   t.exp_freq = same_length(s, "experiment_freq_ratio", t.exp_mach.size());
   s.finish();
@@ -119,17 +122,6 @@ double speed_ratio_at(const TraceCase& t, const HopfCase& hc, double mach) {
   return a * mach / hc.speed_m_s;
 }
 
-/// What a point hands to the next: its flow, mode and parameters, and the step to try next.
-struct TraceState {
-  double mach = 0.0, value = 0.0, omega = 0.0, step = 0.0;
-  double steady_target = 0.0;  ///< the first point's final steady residual: the warm solves' target
-  detail::FlowStart flow_start;  ///< where the next steady flow starts (trace_rules.hpp)
-  std::vector<double> wf, P1, P2, q;
-  // The point before (for the secant predictor; prev_mach = 0 before the second point).
-  double prev_mach = 0.0, prev_value = 0.0, prev_omega = 0.0;
-  std::vector<double> prev_P1, prev_P2;
-  std::vector<double> prev_wf;  ///< the point before's flow (empty before the third point, or from an older checkpoint)
-};
 
 /// x(mach) = x + a (x - x_prev) on the secant through the last two points (a = 0 at the second).
 double secant_factor(const TraceState& s, double mach) {
@@ -162,64 +154,6 @@ std::string boundary_csv(const nlohmann::json& rows) {
     o << "\n";
   }
   return o.str();
-}
-
-void write_state(std::ostream& o, const TraceState& s) {
-  const double head[5] = {s.mach, s.value, s.omega, s.step, static_cast<double>(s.wf.size())};
-  o.write(reinterpret_cast<const char*>(head), sizeof head);
-  const double np = static_cast<double>(s.P1.size());
-  o.write(reinterpret_cast<const char*>(&np), sizeof np);
-  for (const auto* v : {&s.wf, &s.P1, &s.P2, &s.q})
-    o.write(reinterpret_cast<const char*>(v->data()), static_cast<std::streamsize>(v->size() * sizeof(double)));
-  const double prev[3] = {s.prev_mach, s.prev_value, s.prev_omega};
-  o.write(reinterpret_cast<const char*>(prev), sizeof prev);
-  if (s.prev_mach != 0.0)
-    for (const auto* v : {&s.prev_P1, &s.prev_P2})
-      o.write(reinterpret_cast<const char*>(v->data()), static_cast<std::streamsize>(v->size() * sizeof(double)));
-  // Last, and optional on reading: checkpoints written before the flow predictor end above.
-  const double n_prev_wf = static_cast<double>(s.prev_wf.size());
-  o.write(reinterpret_cast<const char*>(&n_prev_wf), sizeof n_prev_wf);
-  o.write(reinterpret_cast<const char*>(s.prev_wf.data()), static_cast<std::streamsize>(s.prev_wf.size() * sizeof(double)));
-}
-
-TraceState read_state(const std::string& path, std::size_t n_flow, std::size_t n) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail("{}: cannot read the trace checkpoint", path);
-  TraceState s;
-  double head[6];
-  in.read(reinterpret_cast<char*>(head), sizeof head);
-  if (!in || head[4] != static_cast<double>(n_flow) || head[5] != static_cast<double>(n))
-    fail("{}: the checkpoint is for {} flow and {} coupled unknowns, this case has {} and {} (a different grid?)", path,
-         in ? head[4] : 0.0, in ? head[5] : 0.0, n_flow, n);
-  s.mach = head[0];
-  s.value = head[1];
-  s.omega = head[2];
-  s.step = head[3];
-  s.wf.resize(n_flow);
-  s.P1.resize(n);
-  s.P2.resize(n);
-  s.q.resize(n);
-  for (auto* v : {&s.wf, &s.P1, &s.P2, &s.q})
-    in.read(reinterpret_cast<char*>(v->data()), static_cast<std::streamsize>(v->size() * sizeof(double)));
-  double prev[3] = {0.0, 0.0, 0.0};
-  in.read(reinterpret_cast<char*>(prev), sizeof prev);
-  s.prev_mach = prev[0];
-  s.prev_value = prev[1];
-  s.prev_omega = prev[2];
-  if (s.prev_mach != 0.0)
-    for (auto* v : {&s.prev_P1, &s.prev_P2}) {
-      v->resize(n);
-      in.read(reinterpret_cast<char*>(v->data()), static_cast<std::streamsize>(n * sizeof(double)));
-    }
-  if (!in) fail("{}: the trace checkpoint is truncated", path);
-  double n_prev_wf = 0.0;
-  if (in.read(reinterpret_cast<char*>(&n_prev_wf), sizeof n_prev_wf) && n_prev_wf != 0.0) {
-    if (n_prev_wf != static_cast<double>(n_flow)) fail("{}: the checkpoint's previous flow has {} unknowns, not {}", path, n_prev_wf, n_flow);
-    s.prev_wf.resize(n_flow);
-    in.read(reinterpret_cast<char*>(s.prev_wf.data()), static_cast<std::streamsize>(n_flow * sizeof(double)));
-    if (!in) fail("{}: the trace checkpoint is truncated", path);
-  }
-  return s;
 }
 
 void plot_boundary(const std::string& out, const TraceCase& t) {
@@ -479,9 +413,10 @@ void accept(const HopfModel& model, double mach, const stability::HopfResult& h,
 
 /// The state of point N goes to state_N.bin before trace.json (atomic) names it, and the previous
 /// state file is removed only after: a kill at any moment leaves a consistent pair.
-void checkpoint(const std::string& out, const nlohmann::json& rows, nlohmann::json head,
+void checkpoint(const std::string& out, const nlohmann::json& identity, const nlohmann::json& rows, nlohmann::json head,
                 const std::function<void(std::ostream&)>& write_point_state) {
   make_directories(out + "/checkpoint");
+  head["problem"] = identity;
   const std::string state = fmt::format("state_{}.bin", rows.size());
   write_file_atomically(out + "/checkpoint/" + state, write_point_state);
   head["rows"] = rows;
@@ -492,8 +427,8 @@ void checkpoint(const std::string& out, const nlohmann::json& rows, nlohmann::js
 }
 
 /// The natural trace's checkpoint: the point's state (flow, mode, the point before).
-void checkpoint(const std::string& out, const TraceState& s, const nlohmann::json& rows) {
-  checkpoint(out, rows,
+void checkpoint(const std::string& out, const nlohmann::json& identity, const TraceState& s, const nlohmann::json& rows) {
+  checkpoint(out, identity, rows,
              {{"mach", s.mach}, {"steady_target", s.steady_target}, {"flow_start", s.flow_start.level},
               {"warm_stalls", s.flow_start.warm_stalls}},
              [&](std::ostream& o) { write_state(o, s); });
@@ -510,15 +445,16 @@ double next_step(const TraceCase& t, double step, const nlohmann::json& row) {
 
 /// Natural-parameter steps in Mach (the paper's method); returns why the trace stopped.
 std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts,
-                          const std::string& out, bool resume, const Stopwatch& clock, nlohmann::json& rows) {
+                          const std::string& out, bool resume, const nlohmann::json& identity, const Stopwatch& clock,
+                          nlohmann::json& rows) {
   const double dir = t.mach_end > t.mach_start ? 1.0 : -1.0;
 
   TraceState s;
   std::future<PointFlow> ahead;  // the next point's flow, solved on a second thread (trace.flow_ahead)
   const std::string ck = out + "/checkpoint/trace.json";
-  if (resume && std::ifstream(ck).good()) {
+  if (resume) {
     const auto sys = model.system(t.mach_start);
-    const nlohmann::json j = nlohmann::json::parse(std::ifstream(ck));
+    const nlohmann::json j = read_checkpoint_head(ck, identity, {"steady_target", "flow_start", "warm_stalls"});
     rows = j.at("rows");
     s = read_state(out + "/checkpoint/" + j.at("state").get<std::string>(), sys->n_flow(), sys->size());
     s.steady_target = j.value("steady_target", 0.0);
@@ -531,7 +467,7 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
     s = first_point(model, t, sopts, out, h, p, &ahead);
     s.step = t.step;
     accept(model, t.mach_start, h, p, 0.0, clock.seconds(), s, rows);
-    checkpoint(out, s, rows);
+    checkpoint(out, identity, s, rows);
   }
   std::string stop = "reached trace.mach_end";
   while (dir * (t.mach_end - s.mach) > 1e-12) {
@@ -595,44 +531,9 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
     accept(model, mach, h, p, step, point_clock.seconds(), next, rows);
     next.step = next_step(t, step, rows.back());
     s = std::move(next);
-    checkpoint(out, s, rows);
+    checkpoint(out, identity, s, rows);
   }
   return stop;
-}
-
-/// A branch point to and from the checkpoint (what continue_hopf_branch needs of it).
-void write_branch_point(std::ostream& o, const stability::HopfBranchPoint& pt) {
-  const double head[12] = {pt.lambda, pt.mu, pt.omega, static_cast<double>(pt.newton_steps),
-                           static_cast<double>(pt.linear_iterations), pt.ds, pt.ds_next, static_cast<double>(pt.cuts),
-                           pt.fold ? 1.0 : 0.0, pt.landed ? 1.0 : 0.0, pt.wall_s, static_cast<double>(pt.w.size())};
-  o.write(reinterpret_cast<const char*>(head), sizeof head);
-  for (const auto* v : {&pt.w, &pt.P1, &pt.P2})
-    o.write(reinterpret_cast<const char*>(v->data()), static_cast<std::streamsize>(v->size() * sizeof(double)));
-}
-
-stability::HopfBranchPoint read_branch_point(std::istream& in, std::size_t n, const std::string& path) {
-  double head[12];
-  in.read(reinterpret_cast<char*>(head), sizeof head);
-  if (!in || head[11] != static_cast<double>(n))
-    fail("{}: the checkpoint is for {} unknowns, this case has {} (a different grid?)", path, in ? head[11] : 0.0, n);
-  stability::HopfBranchPoint pt;
-  pt.lambda = head[0];
-  pt.mu = head[1];
-  pt.omega = head[2];
-  pt.newton_steps = static_cast<long>(head[3]);
-  pt.linear_iterations = static_cast<long>(head[4]);
-  pt.ds = head[5];
-  pt.ds_next = head[6];
-  pt.cuts = static_cast<int>(head[7]);
-  pt.fold = head[8] != 0.0;
-  pt.landed = head[9] != 0.0;
-  pt.wall_s = head[10];
-  for (auto* v : {&pt.w, &pt.P1, &pt.P2}) {
-    v->resize(n);
-    in.read(reinterpret_cast<char*>(v->data()), static_cast<std::streamsize>(n * sizeof(double)));
-  }
-  if (!in) fail("{}: the trace checkpoint is truncated", path);
-  return pt;
 }
 
 /// Pseudo-arclength in (M, Hopf parameter): follows folds in M. Fully coupled: the full Hopf
@@ -642,7 +543,7 @@ stability::HopfBranchPoint read_branch_point(std::istream& in, std::size_t n, co
 /// The checkpoint keeps the last two points (the secant) and the arclength scales, so --resume
 /// continues as the uninterrupted trace would. Returns why the trace stopped.
 std::string trace_arclength(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts,
-                            const std::string& out, bool resume, nlohmann::json& rows) {
+                            const std::string& out, bool resume, const nlohmann::json& identity, nlohmann::json& rows) {
   const HopfCase& hc = model.hc;
   const bool tabulated = !hc.pitch_plunge && !t.sos_mach.empty();
   const MachDynamics md(model, tabulated ? std::function<double(double)>([&](double m) { return speed_ratio_at(t, hc, m); })
@@ -664,15 +565,24 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
   stability::HopfResult start;
   std::optional<Stopwatch> first_clock;  // from the first point's steady solve on
   double steady_target = 0.0;  // the first point's steady residual: the sequenced equilibria's target
-  if (resume && std::ifstream(ck).good()) {
-    const nlohmann::json j = nlohmann::json::parse(std::ifstream(ck));
+  if (resume) {
+    const nlohmann::json j = read_checkpoint_head(ck, identity, {"steady_target", "scale", "points"});
     rows = j.at("rows");
     steady_target = j.value("steady_target", 0.0);
-    for (int c = 0; c < 3; ++c) o.scale[c] = j.at("scale").at(c).get<double>();
+    const nlohmann::json& scale = j.at("scale");
+    if (!scale.is_array() || scale.size() != 3) fail("{}: the checkpoint's 'scale' must hold 3 numbers", ck);
+    for (int c = 0; c < 3; ++c) {
+      o.scale[c] = scale.at(c).get<double>();
+      if (!(o.scale[c] > 0.0)) fail("{}: the checkpoint's arclength scale {} is not positive", ck, o.scale[c]);
+    }
+    const int points = j.at("points").get<int>();
+    if (points < 1 || points > 2) fail("{}: the checkpoint's 'points' = {} must be 1 or 2", ck, points);
     const std::string path = out + "/checkpoint/" + j.at("state").get<std::string>();
+    check_input_file(path, "trace checkpoint state", kMaxGridInputBytes);
     std::ifstream in(path, std::ios::binary);
     if (!in) fail("{}: cannot read the trace checkpoint", path);
-    for (int i = 0; i < j.at("points").get<int>(); ++i) previous.push_back(read_branch_point(in, md.size(), path));
+    for (int i = 0; i < points; ++i) previous.push_back(read_branch_point(in, md.size(), path));
+    if (in.peek() != std::char_traits<char>::eof()) fail("{}: the trace checkpoint has unexpected bytes at its end", path);
     spdlog::info("trace: resuming after {} points (M = {:.4f}) from {}", rows.size(), previous.back().lambda, ck);
   } else {
     std::vector<double> p2;
@@ -816,7 +726,7 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
                  pt.fold ? " (fold in Mach)" : "", pt.newton_steps, pt.linear_iterations, pt.wall_s);
     last.push_back(pt);
     if (last.size() > 2) last.erase(last.begin());
-    checkpoint(out, rows,
+    checkpoint(out, identity, rows,
                {{"mach", pt.lambda},
                 {"points", last.size()},
                 {"scale", {o.scale[0], o.scale[1], o.scale[2]}},
@@ -849,6 +759,29 @@ struct TraceArgs {
   bool resume = false;
 };
 
+/// Prepares `out` for a trace; returns whether it resumes. With --resume and a checkpoint there it
+/// resumes, keeping boundary.csv and the checkpoint; with --resume and none it says so and starts a
+/// new trace; without --resume over a checkpoint it says that the old one is removed.
+bool resume_or_start(const std::string& out, bool resume) {
+  const std::string ck = out + "/checkpoint/trace.json";
+  const bool have = std::filesystem::exists(ck);
+  std::vector<std::string> earlier = hopf_results();
+  for (const char* f : {"boundary.gp", "boundary.png", "experiment.csv", "trace.json"}) earlier.emplace_back(f);
+  if (resume && have) {
+    start_results(out, earlier);
+    return true;
+  }
+  if (resume)
+    spdlog::warn("trace --resume: {} holds no checkpoint (checkpoint/trace.json); starting a new trace", out);
+  else if (have)
+    spdlog::warn("trace: {} holds the checkpoint of an earlier trace; it is removed and a new trace starts (use "
+                 "--resume to continue it instead)", out);
+  earlier.emplace_back("boundary.csv");
+  earlier.emplace_back("checkpoint");
+  start_results(out, earlier);
+  return false;
+}
+
 void run_trace(const TraceArgs& a) {
   Stopwatch clock;
   const CaseFile cf = load_case(a.c);
@@ -858,17 +791,21 @@ void run_trace(const TraceArgs& a) {
   const HopfCase hc = read_hopf_case(cf);
   const TraceCase t = read_trace_case(cf);
   const std::string out = output_dir(a.c);
-  make_directories(out);
-  const HopfModel model = load_hopf_model(cf, gopts, fopts, hc);
   if (hc.full_form && !t.arclength)
     fail("{}: trace.method = \"natural\" re-solves the rigid steady flow at each Mach number, which is not the "
          "equilibrium of this case (hopf.form = full: the wing at incidence deflects under its lift); use "
          "trace.method = \"arclength\" (or \"sequenced\")",
          cf.section("trace").where("method"));
+  check_grid_memory(gopts, "aerohopf trace", kHopfBytesPerPoint);
+  const HopfModel model = load_hopf_model(cf, gopts, fopts, hc);
+  const structure::StructureOptions so = structure::read_structure_options(cf.section("structure"));
+  const nlohmann::json identity = problem_identity(
+      cf, model.grid, !hc.pitch_plunge && so.model == structure::StructureModel::mode_file ? so.mode_file : "");
+  const bool resume = resume_or_start(out, a.resume);
 
   nlohmann::json rows = nlohmann::json::array();
-  const std::string stop = t.arclength ? trace_arclength(model, t, sopts, out, a.resume, rows)
-                                       : trace_natural(model, t, sopts, out, a.resume, clock, rows);
+  const std::string stop = t.arclength ? trace_arclength(model, t, sopts, out, resume, identity, rows)
+                                       : trace_natural(model, t, sopts, out, resume, identity, clock, rows);
   plot_boundary(out, t);
   nlohmann::json summary{{"points", rows.size()}, {"stopped", stop}, {"wall_s", clock.seconds()},
                          {"peak_rss_mb", peak_rss_mb()}};
@@ -880,6 +817,8 @@ void run_trace(const TraceArgs& a) {
 }
 
 }  // namespace
+
+void check_trace_table(const CaseFile& cf) { (void)read_trace_case(cf); }
 
 Command register_trace_command(CLI::App& app) {
   auto args = std::make_shared<TraceArgs>();

@@ -19,6 +19,7 @@
 
 #include "aerohopf/core/atomic_file.hpp"
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/core/interrupt.hpp"
 #include "aerohopf/core/resources.hpp"
 #include "aerohopf/coupling/moving_grid_residual.hpp"
 #include "aerohopf/grid/vtk.hpp"
@@ -87,7 +88,7 @@ TransientCase read_transient_case(const CaseFile& cf) {
 /// [verify]: the factors of the critical parameter the transients run at, increasing.
 std::vector<double> read_verify_factors(const CaseFile& cf) {
   const Section s = cf.section("verify");
-  const std::vector<double> f = s.get_doubles("factors", {0.95, 1.05});
+  const std::vector<double> f = s.get_doubles("factors", {0.95, 1.05}, 1e-6, 1e6);
   s.finish();
   if (f.size() < 2) fail("{}: verify.factors needs at least two values", s.where("factors"));
   for (std::size_t i = 0; i < f.size(); ++i)
@@ -143,6 +144,11 @@ class Recorder {
 
   bool operator()(double tt, const std::vector<double>& w, const timedomain::TransientStats& st) {
     try {
+      if (const int sig = stop_signal()) {  // SIGINT / SIGTERM: stop here and write what was run
+        interrupted = sig;
+        stop_reason = fmt::format("interrupted by {} at t = {:.6g}", signal_name(sig), tt);
+        return false;
+      }
       return record(tt, w, st);
     } catch (const Error& e) {  // non-physical state, folded grid, I/O: stop, keeping the history
       stop_reason = e.what();
@@ -154,6 +160,7 @@ class Recorder {
   double offset = 0.0;                ///< its static value (non-zero about a deflected equilibrium)
   std::string stop_reason;            ///< why this observer stopped the run ("" if it did not)
   bool diverged = false;
+  int interrupted = 0;                ///< the signal that stopped the run (0: none)
   int response() const { return response_; }
 
  private:
@@ -261,9 +268,17 @@ struct TransientRun {
   nlohmann::json info;
   bool completed = false;  ///< t_end reached, nothing diverged or failed
   bool valid = false;      ///< growth_rate and frequency are a valid estimate
+  int interrupted = 0;     ///< the signal that stopped it (0: none)
   double growth_rate = 0.0, frequency = 0.0;
   std::string message;
 };
+
+/// Ends the command after an interrupted run, whose transient.json is written.
+void throw_if_interrupted(const TransientRun& r, const std::string& out) {
+  if (r.interrupted == 0) return;
+  throw Interrupted(r.interrupted, fmt::format("transient {}; {}/transient.json and history.csv hold the {} steps run",
+                                               r.message, out, r.info["steps"].get<long>()));
+}
 
 /// The damping of the recorded response: the matrix-pencil + least-squares fit when valid (it also
 /// resolves the frequency best), else the logarithmic decrement, else the peak ratio.
@@ -311,7 +326,7 @@ timedomain::TransientResult ida_moving_grid(const coupling::AeroelasticDynamics&
 TransientRun run_transient(const TransientCase& tc, const Equilibrium& eq, const std::vector<double>& p,
                            double omega_ref, const std::string& out) {
   Stopwatch clock;
-  make_directories(out);
+  start_results(out, {"history.csv", "transient.json", "history.gp", "history.png", "transient.pvd", "snapshots"});
   const coupling::AeroelasticSystem& sys = *eq.sys;
   const std::size_t nf = sys.n_flow(), n = static_cast<std::size_t>(sys.n_modes());
   const double period = kTwoPi / omega_ref;
@@ -339,6 +354,7 @@ TransientRun run_transient(const TransientCase& tc, const Equilibrium& eq, const
       tc.ida ? "IDA" : "CVODE", p[0], p[1], to.t_end, to.t_end / period, omega_ref, to.max_step, m + 1,
       tc.perturb_displacement, m + 1, tc.perturb_velocity);
 
+  const GracefulStop graceful;  // from here a signal stops the integration at its next step, and the summary is written
   Recorder rec(sys, tc, period, out);
   rec.offset = q_static[static_cast<std::size_t>(rec.response())];
   const timedomain::TransientObserver obs = [&rec](double t, const std::vector<double>& ww,
@@ -349,9 +365,11 @@ TransientRun run_transient(const TransientCase& tc, const Equilibrium& eq, const
   r.completed = res.completed && rec.stop_reason.empty();
   r.message = !rec.stop_reason.empty() ? rec.stop_reason : res.message;
   analyse(rec, rec.times.empty() ? 0.0 : rec.times.front() + tc.skip_periods * period, r);
+  r.interrupted = rec.interrupted;
   auto& j = r.info;
   j["integrator"] = tc.ida ? "ida" : "cvode";
   j["completed"] = r.completed;
+  j["interrupted"] = rec.interrupted ? signal_name(rec.interrupted) : "";
   j["diverged"] = rec.diverged;
   j["message"] = r.message;
   j["mu"] = p[0];
@@ -421,7 +439,7 @@ struct TransientArgs {
 void run_transient_command(const TransientArgs& a) {
   const CaseSetup s = read_setup(a.c);
   const std::string out = output_dir(a.c);
-  make_directories(out);
+  check_grid_memory(s.gopts, "aerohopf transient", kTransientBytesPerPoint);
   const Equilibrium eq = equilibrium(s.cf, s.gopts, s.fopts, s.sopts, s.hc, s.tc);
   std::vector<double> p{eq.model.mu_fixed, 1.0};
   if (a.mu_opt->count() > 0) p[0] = a.mu;
@@ -438,6 +456,7 @@ void run_transient_command(const TransientArgs& a) {
   const double omega = s.tc.omega > 0.0 ? s.tc.omega : std::sqrt(sm.stiffness()(m, m) / sm.mass()(m, m)) / p[1];
   if (!(omega > 0.0)) fail("mode {} has no stiffness: set transient.omega (the reference frequency)", m + 1);
   const TransientRun r = run_transient(s.tc, eq, p, omega, out);
+  throw_if_interrupted(r, out);
   if (!r.completed)
     fail("the transient stopped at t = {:.6g}: {} (history so far in {}/history.csv)", r.info["t_final"].get<double>(),
          r.message, out);
@@ -479,8 +498,11 @@ void run_verify_command(const CaseArgs& a) {
   const CaseSetup s = read_setup(a);
   const std::vector<double> factors = read_verify_factors(s.cf);
   const std::string out = output_dir(a);
-  make_directories(out);
+  check_grid_memory(s.gopts, "aerohopf verify", kHopfBytesPerPoint);
   const Equilibrium eq = equilibrium(s.cf, s.gopts, s.fopts, s.sopts, s.hc, s.tc);
+  std::vector<std::string> earlier = hopf_results();
+  for (const char* f : {"verify.json", "verify.gp", "verify.png", "transient_*"}) earlier.emplace_back(f);
+  start_results(out, earlier);
   const std::size_t k = s.hc.sweep_speed ? 1 : 0;
   const char* name = s.hc.sweep_speed ? "U/U_ref" : "mu";
   std::vector<double> p{eq.model.mu_fixed, 1.0};
@@ -499,6 +521,7 @@ void run_verify_command(const CaseArgs& a) {
     // In flow time the structure's frequencies scale as 1 / r: so does the flutter frequency.
     const double omega_ref = s.tc.omega > 0.0 ? s.tc.omega : (k == 1 ? h.omega * h.mu / pk[k] : h.omega);
     const TransientRun r = run_transient(s.tc, eq, pk, omega_ref, fmt::format("{}/transient_{}", out, i + 1));
+    throw_if_interrupted(r, fmt::format("{}/transient_{}", out, i + 1));
     // A run stopped as diverging still measured its growth; any other failure leaves no estimate.
     if (!r.valid || (!r.completed && !r.info["diverged"].get<bool>()))
       failures += fmt::format("{}{} = {:.6g}: {}", failures.empty() ? "" : "; ", name, pk[k],
@@ -577,6 +600,11 @@ void run_verify_command(const CaseArgs& a) {
 
 }  // namespace
 
+void check_transient_tables(const CaseFile& cf) {
+  (void)read_transient_case(cf);
+  (void)read_verify_factors(cf);
+}
+
 Command register_transient_command(CLI::App& app) {
   auto a = std::make_shared<TransientArgs>();
   CLI::App* cmd = app.add_subcommand(
@@ -586,13 +614,13 @@ Command register_transient_command(CLI::App& app) {
       "U/U_ref = 1).\nThe run's settings are in the [transient] table (examples/isogai/README.md lists them).");
   add_case_args(*cmd, a->c);
   a->mu_opt = cmd->add_option("--mu", a->mu, "Density ratio mu (the Hopf parameter when hopf.parameter = \"mu\")")
-                  ->check(CLI::PositiveNumber);
+                  ->check(finite_positive());
   a->rho_opt = cmd->add_option("--density", a->rho, "Free-stream density in kg/m^3, mapped to mu (wing model)")
-                   ->check(CLI::PositiveNumber)
+                   ->check(finite_positive())
                    ->excludes(a->mu_opt);
   a->r_opt =
       cmd->add_option("--speed-ratio", a->r, "Free-stream speed U/U_ref at fixed mu (hopf.parameter = \"speed\")")
-          ->check(CLI::PositiveNumber);
+          ->check(finite_positive());
   return {cmd, [a] { run_transient_command(*a); }};
 }
 

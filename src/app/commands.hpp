@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "aerohopf/core/case_file.hpp"
+#include "aerohopf/grid/grid_options.hpp"
 #include <functional>
 #include <string>
 #include <vector>
@@ -17,6 +18,9 @@ struct CaseArgs {
   std::vector<std::string> overrides;
 };
 
+/// A CLI11 check for a finite positive number (CLI::PositiveNumber lets nan through).
+CLI::Validator finite_positive();
+
 /// Adds CASE, --out and --set to a subcommand.
 void add_case_args(CLI::App& cmd, CaseArgs& args);
 /// The output directory: --out, or out/<case file stem>.
@@ -25,8 +29,26 @@ std::string output_dir(const CaseArgs& args);
 /// Top-level tables a case file may hold (each module reads and checks its own).
 const std::vector<std::string>& known_case_tables();
 
-/// Loads the case file with its --set overrides and rejects unknown top-level tables.
+/// Loads the case file with its --set overrides and checks every table of it (check_case_tables),
+/// whichever command reads it: unknown tables and keys, wrong types and out-of-range values.
 CaseFile load_case(const CaseArgs& args);
+
+/// Reads every table of the case with its module's reader, for the checks alone.
+void check_case_tables(const CaseFile& cf);
+/// The [trace] table's checks (cmd_trace.cpp); [transient] and [verify] (cmd_transient.cpp).
+void check_trace_table(const CaseFile& cf);
+void check_transient_tables(const CaseFile& cf);
+
+/// Memory per grid point of each command as measured on the AGARD grids (bench/results), a
+/// little below the measurements so that the estimate never refuses a case that would fit.
+inline constexpr double kGridBytesPerPoint = 300.0;
+inline constexpr double kSteadyBytesPerPoint = 3000.0;
+inline constexpr double kHopfBytesPerPoint = 5500.0;
+inline constexpr double kTransientBytesPerPoint = 3000.0;
+
+/// Refuses, before anything is built, a grid whose command would need more memory than the
+/// machine has available (check_memory).
+void check_grid_memory(const grid::GridOptions& g, const char* command, double bytes_per_point);
 
 /// A registered subcommand and what runs when it was given.
 struct Command {

@@ -69,6 +69,9 @@ struct HopfModel {
   double mu_fixed = 0.0;  ///< the density ratio held when the speed is the Hopf parameter
   std::unique_ptr<coupling::AeroelasticSystem> system(double mach) const;
 };
+/// The files `aerohopf hopf` writes (start_results removes them before a new run).
+const std::vector<std::string>& hopf_results();
+
 HopfModel load_hopf_model(const CaseFile& cf, const grid::GridOptions& gopts, const flow::FlowOptions& fopts,
                           const HopfCase& hc);
 /// The values of the Hopf parameter p[k] to sweep: sweep_values, with densities mapped to mu.

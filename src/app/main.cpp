@@ -1,39 +1,43 @@
 // aerohopf command line: the grid, steady, modes, hopf, trace, transient and verify subcommands.
-// Errors print one line and exit with code 2.
+// Errors print one line on stderr and exit with code 2 (bad input, a failed solve, a bad command
+// line); progress goes to stdout, warnings and errors to stderr.
 #include <malloc.h>
+#include <spdlog/sinks/base_sink.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <mutex>
+#include <new>
 
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/core/interrupt.hpp"
 #include "aerohopf/core/resources.hpp"
 #include "commands.hpp"
 
 namespace aerohopf::app {
 
-void add_case_args(CLI::App& cmd, CaseArgs& args) {
-  cmd.add_option("case", args.case_file, "Case file (TOML)")->required()->check(CLI::ExistingFile);
-  cmd.add_option("--out,-o", args.out_dir, "Output directory (default: out/<case name>)");
-  cmd.add_option("--set,-s", args.overrides, "Override a case key, e.g. --set grid.preset=tiny (repeatable)")
-      ->take_all();
-}
+namespace {
 
-std::string output_dir(const CaseArgs& args) {
-  if (!args.out_dir.empty()) return args.out_dir;
-  return (std::filesystem::path("out") / std::filesystem::path(args.case_file).stem()).string();
-}
+/// Info and debug lines to stdout, warnings and errors to stderr.
+class SplitSink : public spdlog::sinks::base_sink<std::mutex> {
+ protected:
+  void sink_it_(const spdlog::details::log_msg& msg) override {
+    spdlog::memory_buf_t text;
+    formatter_->format(msg, text);
+    std::FILE* f = msg.level >= spdlog::level::warn ? stderr : stdout;
+    std::fwrite(text.data(), 1, text.size(), f);
+    std::fflush(f);
+  }
+  void flush_() override {
+    std::fflush(stdout);
+    std::fflush(stderr);
+  }
+};
 
-const std::vector<std::string>& known_case_tables() {
-  static const std::vector<std::string> tables{"case",        "grid", "flow",  "steady",    "structure", "pitch_plunge",
-                                               "aeroelastic", "hopf", "trace", "transient", "verify"};
-  return tables;
-}
-
-CaseFile load_case(const CaseArgs& args) {
-  CaseFile cf = CaseFile::load(args.case_file, args.overrides);
-  cf.check_top_level(known_case_tables());
-  return cf;
-}
+}  // namespace
 
 }  // namespace aerohopf::app
 
@@ -59,10 +63,20 @@ int main(int argc, char** argv) {
                                                 aerohopf::app::register_verify_command(app)};
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "aerohopf: error: %s (see aerohopf --help)\n", e.what());
+    return 2;
   }
-  spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
+  spdlog::set_default_logger(
+      std::make_shared<spdlog::logger>("aerohopf", std::make_shared<aerohopf::app::SplitSink>()));
+  spdlog::set_pattern("[%H:%M:%S] %l %v");
+  aerohopf::install_signal_handlers();
   spdlog::set_level(quiet ? spdlog::level::warn : verbose ? spdlog::level::debug : spdlog::level::info);
   if (verbose) {
     aerohopf::set_memory_probe([](const char* where) {
@@ -75,6 +89,12 @@ int main(int argc, char** argv) {
       if (c.cli->parsed()) c.run();
   } catch (const aerohopf::Error& e) {
     spdlog::error("{}", e.what());
+    return 2;
+  } catch (const aerohopf::Interrupted& e) {
+    spdlog::error("{}", e.what());
+    return 128 + e.signal;
+  } catch (const std::bad_alloc&) {
+    spdlog::error("out of memory: the case needs more memory than this machine has available (use a smaller grid)");
     return 2;
   } catch (const std::exception& e) {
     spdlog::error("internal error: {}", e.what());

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/core/input_file.hpp"
 
 namespace aerohopf {
 
@@ -25,11 +26,7 @@ std::string join(const std::vector<std::string>& v) {
 }  // namespace
 
 CaseFile CaseFile::load(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) fail("{}: cannot open case file", path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  CaseFile cf = parse(ss.str(), path, overrides);
+  CaseFile cf = parse(read_input_file(path, "case file"), path, overrides);
   cf.dir_ = std::filesystem::absolute(path).parent_path().string();
   return cf;
 }
@@ -79,9 +76,19 @@ void CaseFile::apply_override(const std::string& assignment) {
   (*origins_)[key] = origin;
 }
 
+std::string CaseFile::where(std::string_view key) const {
+  auto it = origins_->find(std::string(key));
+  if (it != origins_->end()) return it->second;
+  const toml::node* n = root_->get(key);
+  return n != nullptr ? location(n->source(), name_) : name_;
+}
+
 Section CaseFile::section(std::string_view name) const {
   static const toml::table empty;
-  const toml::table* t = root_->get_as<toml::table>(name);
+  const toml::node* n = root_->get(name);
+  if (n != nullptr && !n->is_table())
+    fail("{}: '{}' must be a table ([{}] with its keys), not a single value", where(name), name, name);
+  const toml::table* t = n != nullptr ? n->as_table() : nullptr;
   return Section(t != nullptr ? t : &empty, name_, std::string(name), dir_, origins_);
 }
 
@@ -89,10 +96,34 @@ void CaseFile::check_top_level(const std::vector<std::string>& known) const {
   for (const auto& [k, v] : *root_) {
     bool ok = false;
     for (const auto& n : known) ok = ok || (k.str() == n);
-    if (!ok)
-      fail("{}: unknown table or key '{}' (accepted: {})", location(v.source(), name_), k.str(),
-           join(known));
+    if (!ok) fail("{}: unknown table or key '{}' (accepted: {})", where(k.str()), k.str(), join(known));
+    if (!v.is_table())
+      fail("{}: '{}' must be a table ([{}] with its keys), not a single value", where(k.str()), k.str(), k.str());
   }
+}
+
+namespace {
+
+void flatten(const toml::table& t, const std::string& prefix, std::map<std::string, std::string>& out) {
+  for (const auto& [k, v] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const toml::table* sub = v.as_table()) {
+      flatten(*sub, key, out);
+      continue;
+    }
+    std::ostringstream os;
+    if (const toml::array* a = v.as_array()) os << *a;
+    else v.visit([&](const auto& x) { os << x; });
+    out[key] = os.str();
+  }
+}
+
+}  // namespace
+
+std::map<std::string, std::string> CaseFile::flattened() const {
+  std::map<std::string, std::string> out;
+  flatten(*root_, "", out);
+  return out;
 }
 
 Section::Section(const toml::table* table, std::string file, std::string prefix, std::string dir,
@@ -166,7 +197,8 @@ std::string Section::get_choice(std::string_view key, const std::string& def,
   fail("{}: key '{}' = \"{}\" is not one of: {}", where(key), full_key(key), v, join(allowed));
 }
 
-std::vector<double> Section::get_doubles(std::string_view key, const std::vector<double>& def) const {
+std::vector<double> Section::get_doubles(std::string_view key, const std::vector<double>& def, double min,
+                                         double max) const {
   const toml::node* n = node(key);
   if (n == nullptr) return def;
   const toml::array* a = n->as_array();
@@ -175,6 +207,9 @@ std::vector<double> Section::get_doubles(std::string_view key, const std::vector
   for (const auto& e : *a) {
     auto v = e.value<double>();
     if (!v) type_error(key, "an array of numbers");
+    if (!(*v >= min && *v <= max))
+      fail("{}: key '{}' element {} = {} is out of range [{}, {}]", where(key), full_key(key), out.size() + 1, *v,
+           min, max);
     out.push_back(*v);
   }
   return out;

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <string>
 
+#include "aerohopf/core/error.hpp"
+
 namespace aerohopf {
 
 double peak_rss_mb() {
@@ -44,6 +46,28 @@ void memory_probe(const char* where) {
 }
 
 void set_memory_probe(MemoryProbe probe) { g_probe = probe; }
+
+double available_memory_mb() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  while (in >> key) {
+    if (key == "MemAvailable:") {
+      double kib = 0.0;
+      in >> kib;
+      return kib / 1024.0;
+    }
+    in.ignore(1 << 12, '\n');
+  }
+  return -1.0;
+}
+
+void check_memory(const char* what, std::size_t points, double bytes_per_point) {
+  const double need_mb = static_cast<double>(points) * bytes_per_point / (1024.0 * 1024.0);
+  const double have_mb = available_memory_mb();
+  if (have_mb > 0.0 && need_mb > have_mb)
+    fail("{} on {} grid points needs about {:.1f} GiB ({:.1f} kB a point), but this machine has {:.1f} GiB "
+         "available: use a smaller grid", what, points, need_mb / 1024.0, bytes_per_point / 1000.0, have_mb / 1024.0);
+}
 
 bool reset_phase_peak() {
   std::ofstream out("/proc/self/clear_refs");

@@ -13,6 +13,7 @@
 
 #include "aerohopf/core/atomic_file.hpp"
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/core/input_file.hpp"
 
 namespace aerohopf::grid {
 
@@ -147,6 +148,8 @@ Patch read_patch(const std::string& path, const toml::table& t, const std::strin
   const toml::node& tn = require(path, t, "transform", what);
   const Ijk code = to_triple(path, tn, what + " transform", -3, {3, 3, 3});
   p.transform = at(where(path, tn) + ": " + what, [&] { return Transform(code); });
+  const std::string bad = connection_orientation_error(p);  // here, where the line is known
+  if (!bad.empty()) fail("{}: {}: {}", where(path, tn), what, bad);
   return p;
 }
 
@@ -175,12 +178,9 @@ std::vector<Patch> read_block(const std::string& path, const toml::table& t, int
 }
 
 toml::table parse_toml(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) fail("{}: cannot open boundary file", path);
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = read_input_file(path, "boundary file");
   try {
-    return toml::parse(ss.str(), path);
+    return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     fail("{}:{}: {}", path, e.source().begin.line, e.description());
   }

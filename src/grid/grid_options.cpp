@@ -1,6 +1,10 @@
 #include "aerohopf/grid/grid_options.hpp"
 
+#include <filesystem>
+
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/grid/metrics.hpp"
+#include "aerohopf/grid/quality.hpp"
 #include "aerohopf/grid/boundary_file.hpp"
 #include "aerohopf/grid/plot3d.hpp"
 
@@ -70,7 +74,29 @@ MultiBlockGrid build_grid(const GridOptions& o) {
       break;
   }
   check_topology(g);
+  std::vector<BlockMetrics> metrics;
+  metrics.reserve(g.blocks.size());
+  for (const auto& b : g.blocks) metrics.push_back(compute_metrics(b));
+  const QualityReport q = check_quality(g, metrics);  // throws for a cell or connection `grid` rejects
+  (void)q;
   return g;
+}
+
+std::size_t estimated_point_count(const GridOptions& o) {
+  const auto o_points = [](const OGridParams& p) {
+    return static_cast<std::size_t>(p.n_around) * static_cast<std::size_t>(p.n_normal);
+  };
+  switch (o.source) {
+    case GridSource::Agard445:
+      return o_points(o.agard.o) * static_cast<std::size_t>(o.agard.n_span_wing + o.agard.n_span_beyond);
+    case GridSource::Aerofoil: return o_points(o.aerofoil.o) * static_cast<std::size_t>(o.aerofoil.n_span + 1);
+    case GridSource::Plot3d: {
+      std::error_code ec;
+      const auto bytes = std::filesystem::file_size(o.plot3d_file, ec);
+      return ec ? 0 : static_cast<std::size_t>(bytes / 12);  // at least 3 single-precision values a point
+    }
+  }
+  return 0;
 }
 
 }  // namespace aerohopf::grid

@@ -126,6 +126,24 @@ void check_range_on_face(const MultiBlockGrid& g, int b, const PointRange& r, co
          to_string(r.end));
 }
 
+}  // namespace
+
+std::string connection_orientation_error(const Patch& p) {
+  const int n = p.range.normal_dir();
+  const int dn = p.transform.donor_dir(n);
+  if (n < 0 || dn < 0 || p.donor_range.normal_dir() != dn) return "";  // reported by the other checks
+  const int out = p.range.begin[n] == 0 ? -1 : 1;  // a step out of this block across the face
+  const int donor_in = p.donor_range.begin[dn] == 0 ? 1 : -1;
+  if (p.transform.sign(n) * out == donor_in) return "";
+  return fmt::format(
+      "transform [{}, {}, {}] maps the step out of face {} to a step out of the donor's face too, so its ghost "
+      "cells would lie outside the donor block (the sign of entry {} must be {})",
+      p.transform.code()[0], p.transform.code()[1], p.transform.code()[2], face_name(p.face()), n + 1,
+      p.transform.sign(n) > 0 ? "negative" : "positive");
+}
+
+namespace {
+
 void check_connection(const MultiBlockGrid& g, int b, const Patch& p) {
   if (p.donor_block < 0 || p.donor_block >= static_cast<int>(g.blocks.size()))
     fail("{}: connection on face {} names donor block {}, which does not exist", block_label(g, b),
@@ -141,8 +159,10 @@ void check_connection(const MultiBlockGrid& g, int b, const Patch& p) {
          block_label(g, b), face_name(p.face()), to_string(p.range.begin), to_string(p.range.end),
          to_string(p.donor_range.begin), to_string(p.donor_range.end), p.transform.code()[0],
          p.transform.code()[1], p.transform.code()[2]);
-  // Every face cell must come back through a reverse connection.
   const Block& donor = g.blocks[p.donor_block];
+  const std::string orientation = connection_orientation_error(p);
+  if (!orientation.empty()) fail("{}: connection on face {}: {}", block_label(g, b), face_name(p.face()), orientation);
+  // Every face cell must come back through a reverse connection.
   for_each_face_cell(p.range, [&](const Ijk& c) {
     const Ijk c2 = face_cell_centre2(c, n);
     const Ijk d2 = map_doubled(p, c2);

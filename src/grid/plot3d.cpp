@@ -15,6 +15,7 @@
 
 #include "aerohopf/core/atomic_file.hpp"
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/core/input_file.hpp"
 
 namespace aerohopf::grid {
 
@@ -369,13 +370,11 @@ Layout detect_layout(const std::string& path, const std::string& bytes) {
 }
 
 std::string read_whole_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const std::uintmax_t size = check_input_file(path, "Plot3D grid", kMaxGridInputBytes);
+  std::ifstream in(path, std::ios::binary);
   if (!in) fail("{}: cannot open Plot3D grid: {}", path, std::strerror(errno));
-  const std::streamoff size = in.tellg();
-  if (size < 0) fail("{}: cannot determine the file size", path);
   std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.seekg(0);
-  in.read(bytes.data(), size);
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
   if (!in) fail("{}: read error: {}", path, std::strerror(errno));
   return bytes;
 }

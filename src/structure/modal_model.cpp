@@ -22,6 +22,15 @@ void check_mode_set(const ModeSet& m, const char* what) {
                  "{}: {} frequencies for {} modes", what, m.frequencies_hz.size(), m.shapes.size());
   AEROHOPF_CHECK(m.generalized_masses.size() == m.shapes.size(), "{}: {} generalized masses for {} modes", what,
                  m.generalized_masses.size(), m.shapes.size());
+  for (std::size_t k = 0; k < m.frequencies_hz.size(); ++k)
+    AEROHOPF_CHECK(m.frequencies_hz[k] >= 0 && std::isfinite(m.frequencies_hz[k]),
+                   "{}: frequency of mode {} is {} Hz (must be finite and not negative)", what, k + 1,
+                   m.frequencies_hz[k]);
+  for (std::size_t i = 0; i < np; ++i)
+    AEROHOPF_CHECK(m.points[i].allFinite(), "{}: point {} has a non-finite coordinate", what, i + 1);
+  for (std::size_t k = 0; k < m.shapes.size(); ++k)
+    for (std::size_t i = 0; i < m.shapes[k].size(); ++i)
+      AEROHOPF_CHECK(m.shapes[k][i].allFinite(), "{}: mode {} has a non-finite value at point {}", what, k + 1, i + 1);
   for (std::size_t k = 0; k < m.generalized_masses.size(); ++k)
     AEROHOPF_CHECK(m.generalized_masses[k] > 0 && std::isfinite(m.generalized_masses[k]),
                    "{}: generalized mass of mode {} is {} (must be positive)", what, k + 1, m.generalized_masses[k]);

@@ -4,6 +4,7 @@
 
 #include "aerohopf/core/atomic_file.hpp"
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/core/input_file.hpp"
 
 #include <fmt/format.h>
 
@@ -57,6 +58,7 @@ bool parse_numbers(const std::string& line, char sep, std::vector<double>& out) 
 }
 
 std::ifstream open_or_fail(const std::string& path) {
+  check_input_file(path, "mode file", kMaxTextInputBytes);
   std::ifstream in(path);
   AEROHOPF_CHECK(in.good(), "{}: cannot open mode file", path);
   return in;

@@ -16,10 +16,11 @@ StructureOptions read_structure_options(const Section& s) {
       s.get_choice("mode_file_format", "tecplot11", {"tecplot11", "csv"}) == "csv" ? ModeFileFormat::csv
                                                                                    : ModeFileFormat::tecplot11;
   o.length_unit_m = s.get_choice("length_unit", "in", {"in", "m"}) == "in" ? 0.0254 : 1.0;
-  o.frequencies_hz = s.get_doubles("frequencies_hz", {});
+  o.frequencies_hz = s.get_doubles("frequencies_hz", {}, 0.0, 1e6);
   o.generalized_mass = s.get_double("generalized_mass", 1.0, 1e-300, 1e300);
   o.n_modes = s.get_int("n_modes", 4, 1, 200);
-  o.damping_ratios = s.get_doubles("damping_ratios", std::vector<double>(static_cast<std::size_t>(o.n_modes), 0.0));
+  o.damping_ratios =
+      s.get_doubles("damping_ratios", std::vector<double>(static_cast<std::size_t>(o.n_modes), 0.0), 0.0, 0.999999);
   PlateFeSpec& p = o.plate;
   p.n_chord = s.get_int("n_chord", p.n_chord, 1, 2000);
   p.n_span = s.get_int("n_span", p.n_span, 1, 2000);

@@ -27,8 +27,12 @@ class CaseFile {
 
   /// The table `[name]` (an empty section if absent).
   Section section(std::string_view name) const;
-  /// Throws if the file has a top-level table or key not in `known`.
+  /// Throws if the file has a top-level table or key not in `known`, or one of them is not a table.
   void check_top_level(const std::vector<std::string>& known) const;
+  /// "file:line" (or the --set text) of a top-level key.
+  std::string where(std::string_view key) const;
+  /// Every value as "table.key" -> its TOML text, sorted by key (what a checkpoint's digest covers).
+  std::map<std::string, std::string> flattened() const;
   /// Directory of the case file (relative paths inside it are resolved against it).
   const std::string& directory() const { return dir_; }
   const std::string& name() const { return name_; }
@@ -56,7 +60,9 @@ class Section {
   /// A string restricted to `allowed`; the error lists the accepted values.
   std::string get_choice(std::string_view key, const std::string& def,
                          const std::vector<std::string>& allowed) const;
-  std::vector<double> get_doubles(std::string_view key, const std::vector<double>& def) const;
+  /// An array of numbers, each in [min, max] (so always finite).
+  std::vector<double> get_doubles(std::string_view key, const std::vector<double>& def, double min = -1e300,
+                                  double max = 1e300) const;
   /// A path value, resolved relative to the case file's directory.
   std::string get_path(std::string_view key, const std::string& def) const;
   bool has(std::string_view key) const;

@@ -15,6 +15,14 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& what) : std::runtime_error(what) {}
 };
 
+/// Thrown where a run stops on SIGINT or SIGTERM after writing what it had (a transient's
+/// summary); the command exits with 128 + signal.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted(int sig, const std::string& what) : std::runtime_error(what), signal(sig) {}
+  int signal;
+};
+
 /// Formats a message and throws aerohopf::Error.
 template <class... Args>
 [[noreturn]] void fail(fmt::format_string<Args...> f, Args&&... args) {

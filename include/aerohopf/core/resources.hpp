@@ -1,6 +1,7 @@
 #pragma once
 // Process resource readings used in result files: peak resident memory and wall clock.
 #include <chrono>
+#include <cstddef>
 
 namespace aerohopf {
 
@@ -21,6 +22,14 @@ double phase_peak_rss_mb();
 /// Restarts phase_peak_rss_mb() from the current resident size; false if the kernel refuses
 /// (then phase peaks are whole-process peaks).
 bool reset_phase_peak();
+
+/// Memory the kernel says is available to a new allocation (Linux MemAvailable) in MiB; -1 where
+/// unknown.
+double available_memory_mb();
+
+/// Throws aerohopf::Error if `what` (about `points` grid points at `bytes_per_point` each) would
+/// need more memory than this machine has available, before any of it is allocated.
+void check_memory(const char* what, std::size_t points, double bytes_per_point);
 
 /// Wall-clock stopwatch.
 class Stopwatch {

@@ -23,7 +23,13 @@ struct GridOptions {
 /// Reads [grid]; unknown keys and out-of-range values throw aerohopf::Error naming file:line.
 GridOptions read_grid_options(const Section& s);
 
-/// Builds (or reads) the grid and checks its topology.
+/// Builds (or reads) the grid and checks it as `aerohopf grid` does: topology, connections
+/// (faces matching their donors, transforms pointing into the donor), no non-positive volume and
+/// no inverted cell. Every command builds its grid here, so none runs on a grid `grid` rejects.
 MultiBlockGrid build_grid(const GridOptions& o);
+
+/// The number of grid points the options give (generated grids), or an upper bound from the
+/// file's size (Plot3D), before anything is built: for a memory estimate.
+std::size_t estimated_point_count(const GridOptions& o);
 
 }  // namespace aerohopf::grid

@@ -26,6 +26,11 @@ struct MultiBlockGrid {
 /// face and i, j, k of the first problem.
 void check_topology(const MultiBlockGrid& g);
 
+/// Why connection `p` is oriented wrongly ("" if it is not): the transform must map
+/// the step out of the block across its face onto the step into the donor across the donor's, or
+/// the ghost cells it fills would come from outside the donor.
+std::string connection_orientation_error(const Patch& p);
+
 /// Helper for generators: adds a patch covering the whole face.
 void add_face_patch(Block& b, Face f, BcType t, const std::string& family = "");
 
