@@ -38,7 +38,7 @@ for trial in $(seq 1 "$trials"); do
   pid=$!
   sleep "$delay"
   kill -s "$sig" "$pid" 2> /dev/null && kills=$((kills + 1)) || true
-  wait "$pid" || true
+  { wait "$pid"; } 2> /dev/null || true
   at_kill=0
   [ -f "$out/boundary.csv" ] && at_kill=$(($(wc -l < "$out/boundary.csv") - 1))
   resumes=0
@@ -47,7 +47,7 @@ for trial in $(seq 1 "$trials"); do
     pid=$!
     sleep "$(awk -v s="$RANDOM" -v t="$ref_s" 'BEGIN { srand(s); printf "%.3f", 0.1 + rand() * t / 2 }')"
     kill -s "$sig" "$pid" 2> /dev/null && kills=$((kills + 1)) || true
-    wait "$pid" || true
+    { wait "$pid"; } 2> /dev/null || true
     resumes=1
   fi
   until "$bin" "${args[@]}" --out "$out" --resume >> "$out.log" 2>&1; do

@@ -765,12 +765,14 @@ struct TraceArgs {
 bool resume_or_start(const std::string& out, bool resume) {
   const std::string ck = out + "/checkpoint/trace.json";
   const bool have = std::filesystem::exists(ck);
-  std::vector<std::string> earlier = hopf_results();
-  for (const char* f : {"boundary.gp", "boundary.png", "experiment.csv", "trace.json"}) earlier.emplace_back(f);
+  // The summary and plot are written again at the end; a resumed trace keeps the rest (it is the
+  // same run, continued), a new one starts without the first point's Hopf files either.
+  std::vector<std::string> earlier{"boundary.gp", "boundary.png", "experiment.csv", "trace.json"};
   if (resume && have) {
     start_results(out, earlier);
     return true;
   }
+  for (const auto& f : hopf_results()) earlier.push_back(f);
   if (resume)
     spdlog::warn("trace --resume: {} holds no checkpoint (checkpoint/trace.json); starting a new trace", out);
   else if (have)
