@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -57,6 +58,9 @@ bool parse_numbers(const std::string& line, char sep, std::vector<double>& out) 
   return true;
 }
 
+/// The most points a mode file may declare (a structural model's surface has thousands).
+constexpr double kMaxModePoints = 1e8;
+
 std::ifstream open_or_fail(const std::string& path) {
   check_input_file(path, "mode file", kMaxTextInputBytes);
   std::ifstream in(path);
@@ -83,9 +87,9 @@ ModeSet read_tecplot_modes(const std::string& path, const ModeFileUnits& units,
   AEROHOPF_CHECK(next_line(), "{}: empty file", path);  // title
   AEROHOPF_CHECK(next_line(), "{}:{}: missing the point-count line", path, lineno + 1);
   double count = 0;
-  AEROHOPF_CHECK(parse_double(trim(line), count) && count >= 1 && count == std::floor(count),
-                 "{}:{}: expected the point count, got '{}'", path, lineno, trim(line));
-  const std::size_t n = static_cast<std::size_t>(count);
+  AEROHOPF_CHECK(parse_double(trim(line), count) && count >= 1 && count <= kMaxModePoints && count == std::floor(count),
+                 "{}:{}: expected the point count (1 to {}), got '{}'", path, lineno, kMaxModePoints, trim(line));
+  const std::size_t n = static_cast<std::size_t>(std::clamp(count, 0.0, kMaxModePoints));  // as for '# grid:' below
   const std::regex zone_re(R"(^\s*ZONE\b.*\bI\s*=\s*(\d+)\s*,?\s*J\s*=\s*(\d+))", std::regex::icase);
   ModeSet m;
   std::vector<double> v;
@@ -93,6 +97,8 @@ ModeSet read_tecplot_modes(const std::string& path, const ModeFileUnits& units,
     std::smatch z;
     AEROHOPF_CHECK(std::regex_search(line, z, zone_re), "{}:{}: expected 'ZONE I = .. J = ..', got '{}'", path,
                    lineno, trim(line));
+    AEROHOPF_CHECK(z[1].length() <= 9 && z[2].length() <= 9, "{}:{}: zone dimensions {} x {} are implausibly large",
+                   path, lineno, z[1].str(), z[2].str());
     const int ni = std::stoi(z[1].str()), nj = std::stoi(z[2].str());
     AEROHOPF_CHECK(static_cast<std::size_t>(ni) * static_cast<std::size_t>(nj) == n,
                    "{}:{}: zone of {} x {} points, but the file declares {} points", path, lineno, ni, nj, n);
@@ -104,7 +110,7 @@ ModeSet read_tecplot_modes(const std::string& path, const ModeFileUnits& units,
     AEROHOPF_CHECK(ni == m.grid_ni && nj == m.grid_nj, "{}:{}: zone is {} x {}, the first zone was {} x {}", path,
                    lineno, ni, nj, m.grid_ni, m.grid_nj);
     std::vector<Eigen::Vector3d> shape;
-    shape.reserve(n);
+    shape.reserve(std::min<std::size_t>(n, 100000));  // grows with the rows read, not the count declared
     for (std::size_t p = 0; p < n; ++p) {
       AEROHOPF_CHECK(next_line(), "{}:{}: end of file inside zone {} after {} of {} rows", path, lineno,
                      m.shapes.size() + 1, p, n);
@@ -156,10 +162,14 @@ ModeSet read_csv_modes(const std::string& path) {
         m.generalized_masses = v;
         have_m = true;
       } else {
-        AEROHOPF_CHECK(v.size() == 2 && v[0] >= 2 && v[1] >= 2 && v[0] == std::floor(v[0]) && v[1] == std::floor(v[1]),
-                       "{}:{}: '# grid:' needs two integers >= 2", path, lineno);
-        m.grid_ni = static_cast<int>(v[0]);
-        m.grid_nj = static_cast<int>(v[1]);
+        AEROHOPF_CHECK(v.size() == 2 && v[0] >= 2 && v[1] >= 2 && v[0] <= kMaxModePoints && v[1] <= kMaxModePoints &&
+                           v[0] * v[1] <= kMaxModePoints && v[0] == std::floor(v[0]) && v[1] == std::floor(v[1]),
+                       "{}:{}: '# grid:' needs two integers >= 2 whose product is at most {}", path, lineno,
+                       kMaxModePoints);
+        // Clamped although checked: the conversion may be evaluated ahead of the check, and one out
+        // of range raises the invalid-operation flag (a trap where floating-point traps are on).
+        m.grid_ni = static_cast<int>(std::clamp(v[0], 0.0, kMaxModePoints));
+        m.grid_nj = static_cast<int>(std::clamp(v[1], 0.0, kMaxModePoints));
       }
       continue;
     }
@@ -180,7 +190,8 @@ ModeSet read_csv_modes(const std::string& path) {
     for (std::size_t k = 0; k < n_modes; ++k) m.shapes[k].emplace_back(v[3 + 3 * k], v[4 + 3 * k], v[5 + 3 * k]);
   }
   AEROHOPF_CHECK(!m.points.empty(), "{}: no data rows", path);
-  AEROHOPF_CHECK(m.grid_ni == 0 || static_cast<std::size_t>(m.grid_ni * m.grid_nj) == m.points.size(),
+  AEROHOPF_CHECK(m.grid_ni == 0 || static_cast<std::size_t>(m.grid_ni) * static_cast<std::size_t>(m.grid_nj) ==
+                                       m.points.size(),
                  "{}:{}: '# grid: {} {}' does not match the {} rows", path, first_row, m.grid_ni, m.grid_nj,
                  m.points.size());
   check_mode_set(m, path.c_str());

@@ -4,6 +4,7 @@
 #include "aerohopf/structure/mode_files.hpp"
 #include "test_support.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -65,6 +66,23 @@ TEST(ModeFiles, MalformedTecplotNamesTheLine) {
   write_file(dir + "/moved.dat", good + "ZONE I = 2 J = 2\n0 0 0 0 0 1\n1 0 0 0 0 2\n0 1.5 0 0 0 3\n1 1 0 0 0 4\n");
   e = error_of([&] { read_tecplot_modes(dir + "/moved.dat"); });
   EXPECT_NE(e.find("moved.dat:11:"), std::string::npos) << e;
+}
+
+// Inputs the fuzzer found (fuzz/findings): sizes that overflowed an int or a size_t, or asked for
+// the memory of 10^20 points, are one-line errors naming the line.
+TEST(ModeFiles, ImplausibleSizesAreErrorsNotOverflows) {
+  const std::string dir = scratch_dir("mode_files_sizes");
+  write_file(dir + "/count.dat", "title\n21474648648848464848\n");
+  std::string e = error_of([&] { read_tecplot_modes(dir + "/count.dat"); });
+  EXPECT_NE(e.find("count.dat:2: expected the point count"), std::string::npos) << e;
+  write_file(dir + "/zone.dat", "title\n4\nZONE I = 99999999999 J = 2\n");
+  e = error_of([&] { read_tecplot_modes(dir + "/zone.dat"); });
+  EXPECT_NE(e.find("zone.dat:3: zone dimensions"), std::string::npos) << e;
+  for (const char* grid : {"1e300 2", "65536 65536"}) {
+    write_file(dir + "/grid.csv", fmt::format("# frequencies_hz: 1\n# generalized_masses: 1\n# grid: {}\n0,0,0,0,0,1\n", grid));
+    e = error_of([&] { read_csv_modes(dir + "/grid.csv"); });
+    EXPECT_NE(e.find("grid.csv:3: '# grid:' needs two integers"), std::string::npos) << grid << ": " << e;
+  }
 }
 
 TEST(ModeFiles, CsvRoundTripIsExact) {
