@@ -130,8 +130,9 @@ void check_range_on_face(const MultiBlockGrid& g, int b, const PointRange& r, co
 
 std::string connection_orientation_error(const Patch& p) {
   const int n = p.range.normal_dir();
+  if (n < 0) return "";  // not a face range: reported by the other checks
   const int dn = p.transform.donor_dir(n);
-  if (n < 0 || dn < 0 || p.donor_range.normal_dir() != dn) return "";  // reported by the other checks
+  if (p.donor_range.normal_dir() != dn) return "";  // reported by the other checks
   const int out = p.range.begin[n] == 0 ? -1 : 1;  // a step out of this block across the face
   const int donor_in = p.donor_range.begin[dn] == 0 ? 1 : -1;
   if (p.transform.sign(n) * out == donor_in) return "";
