@@ -164,3 +164,19 @@ TEST(Connectivity, UncoveredFaceIsAnError) {
   patches.erase(patches.begin());  // the wall
   EXPECT_THROW(check_topology(g), aerohopf::Error);
 }
+
+// The transform of a connection must carry the step out of the block across its face onto the step
+// into the donor; the O-grid cut's [1, 2, 3] does, [-1, 2, 3] does not. A range that is no face
+// range (the fuzzer's input) is left to the other checks.
+TEST(Connectivity, ATransformPointingOutOfTheDonorIsNamed) {
+  Patch p;
+  p.type = BcType::Connection;
+  p.range = {{0, 0, 0}, {0, 4, 1}};          // face imin of a block of 9 x 5 x 2 points
+  p.donor_range = {{8, 0, 0}, {8, 4, 1}};    // face imax of the donor
+  p.transform = Transform({1, 2, 3});
+  EXPECT_EQ(connection_orientation_error(p), "");
+  p.transform = Transform({-1, 2, 3});
+  EXPECT_NE(connection_orientation_error(p).find("outside the donor block"), std::string::npos);
+  p.range = {{0, 0, 0}, {3, 4, 1}};          // no face: nothing said here, nothing read out of bounds
+  EXPECT_EQ(connection_orientation_error(p), "");
+}
