@@ -48,7 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             j["problem"].value("modes", nlohmann::json()).is_string())
           id = j["problem"];
       }
-      aerohopf::app::read_checkpoint_head(path, id, {"steady_target", "flow_start", "warm_stalls"});
+      aerohopf::app::read_checkpoint_head(path, id, {"steady_target"}, {"flow_start", "warm_stalls"});
     } else if (mode == 2) {
       const std::string path = aerohopf::fuzz::write_input("state_1.bin", data, size);
       aerohopf::app::read_state(path, header_size(data, size, 4, 10), header_size(data, size, 5, 14));

@@ -454,7 +454,7 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
   const std::string ck = out + "/checkpoint/trace.json";
   if (resume) {
     const auto sys = model.system(t.mach_start);
-    const nlohmann::json j = read_checkpoint_head(ck, identity, {"steady_target", "flow_start", "warm_stalls"});
+    const nlohmann::json j = read_checkpoint_head(ck, identity, {"steady_target"}, {"flow_start", "warm_stalls"});
     rows = j.at("rows");
     s = read_state(out + "/checkpoint/" + j.at("state").get<std::string>(), sys->n_flow(), sys->size());
     s.steady_target = j.value("steady_target", 0.0);
@@ -566,7 +566,7 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
   std::optional<Stopwatch> first_clock;  // from the first point's steady solve on
   double steady_target = 0.0;  // the first point's steady residual: the sequenced equilibria's target
   if (resume) {
-    const nlohmann::json j = read_checkpoint_head(ck, identity, {"steady_target", "scale", "points"});
+    const nlohmann::json j = read_checkpoint_head(ck, identity, {"steady_target", "scale"}, {"points"});
     rows = j.at("rows");
     steady_target = j.value("steady_target", 0.0);
     const nlohmann::json& scale = j.at("scale");

@@ -80,7 +80,7 @@ std::string identity_difference(const nlohmann::json& stored, const nlohmann::js
 }
 
 nlohmann::json read_checkpoint_head(const std::string& path, const nlohmann::json& identity,
-                                    const std::vector<std::string>& numbers) {
+                                    const std::vector<std::string>& numbers, const std::vector<std::string>& counts) {
   const std::string text = read_input_file(path, "trace checkpoint");
   nlohmann::json j;
   try {
@@ -107,9 +107,11 @@ nlohmann::json read_checkpoint_head(const std::string& path, const nlohmann::jso
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (!rows[i].is_object() || !finite_numbers(rows[i]))
       fail("{}: the checkpoint's row {} is not an object of finite numbers", path, i + 1);
-    for (const char* k : {"mach", "newton_steps"})
-      if (!rows[i].contains(k) || !rows[i][k].is_number())
-        fail("{}: the checkpoint's row {} has no number '{}'", path, i + 1, k);
+    if (!rows[i].contains("mach") || !rows[i]["mach"].is_number())
+      fail("{}: the checkpoint's row {} has no number 'mach'", path, i + 1);
+    for (const char* k : {"newton_steps", "linear_iterations"})
+      if (!rows[i].contains(k) || !rows[i][k].is_number_integer() || rows[i][k].get<long long>() < 0)
+        fail("{}: the checkpoint's row {} has no whole number '{}'", path, i + 1, k);
   }
   const nlohmann::json& state = require("state");
   const std::string expected = fmt::format("state_{}.bin", rows.size());
@@ -119,6 +121,11 @@ nlohmann::json read_checkpoint_head(const std::string& path, const nlohmann::jso
     const nlohmann::json& v = require(k.c_str());
     if (!finite_numbers(v) || !(v.is_number() || v.is_array()))
       fail("{}: the checkpoint's '{}' must be finite numbers", path, k);
+  }
+  for (const auto& k : counts) {
+    const nlohmann::json& v = require(k.c_str());
+    if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 1000000)
+      fail("{}: the checkpoint's '{}' must be a whole number from 0 to 1000000", path, k);
   }
   return j;
 }
@@ -207,8 +214,11 @@ stability::HopfBranchPoint read_branch_point(std::istream& in, std::size_t n, co
   read_finite(in, head, 12, path, "branch point header");
   if (head[11] != static_cast<double>(n))
     fail("{}: the checkpoint is for {} unknowns, this case has {} (a different grid?)", path, head[11], n);
-  if (!(head[0] >= 0.05 && head[0] <= 5.0) || head[3] < 0.0 || head[4] < 0.0 || head[7] < 0.0)
-    fail("{}: the checkpoint's branch point (Mach {}) is not plausible (corrupt file?)", path, head[0]);
+  const auto count = [](double c) { return c >= 0.0 && c <= 1e12 && c == std::floor(c); };
+  if (!(head[0] >= 0.05 && head[0] <= 5.0) || !count(head[3]) || !count(head[4]) || !count(head[7]) ||
+      head[7] > 1e6)
+    fail("{}: the checkpoint's branch point (Mach {}, {} Newton steps, {} GMRES iterations, {} cuts) is not "
+         "plausible (corrupt file?)", path, head[0], head[3], head[4], head[7]);
   stability::HopfBranchPoint pt;
   pt.lambda = head[0];
   pt.mu = head[1];

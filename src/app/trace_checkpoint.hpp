@@ -25,10 +25,11 @@ nlohmann::json problem_identity(const CaseFile& cf, const grid::MultiBlockGrid& 
 std::string identity_difference(const nlohmann::json& stored, const nlohmann::json& identity);
 
 /// checkpoint/trace.json, checked: a JSON object whose `rows` is an array of objects of finite
-/// numbers, whose `state` names a state_N.bin file, whose `numbers` are finite numbers, and whose
-/// problem is `identity`. Throws aerohopf::Error naming `path`.
+/// numbers, whose `state` names a state_N.bin file, whose `numbers` are finite numbers, whose
+/// `counts` are whole numbers from 0 to 10^6, and whose problem is `identity`. Throws
+/// aerohopf::Error naming `path`.
 nlohmann::json read_checkpoint_head(const std::string& path, const nlohmann::json& identity,
-                                    const std::vector<std::string>& numbers);
+                                    const std::vector<std::string>& numbers, const std::vector<std::string>& counts);
 
 /// Reads `n` doubles from a state file, each finite; throws naming `path` and `what`.
 void read_finite(std::istream& in, double* v, std::size_t n, const std::string& path, const char* what);
