@@ -14,6 +14,10 @@ endif()
 option(AEROHOPF_BUILD_TESTS "Build the test suite" ON)
 option(AEROHOPF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AEROHOPF_WERROR "Treat warnings as errors in aerohopf's own targets" OFF)
+option(AEROHOPF_FUZZ "Build the libFuzzer targets in fuzz/ (clang; libraries get ASan, UBSan and coverage)" OFF)
+if(AEROHOPF_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "AEROHOPF_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++ (scripts/fuzz does)")
+endif()
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -35,6 +39,10 @@ if(AEROHOPF_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(AEROHOPF_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- installation and CMake package config: find_package(aerohopf) ----

@@ -16,13 +16,23 @@ function(aerohopf_test name label)
   target_link_libraries(${name} PRIVATE aerohopf_test_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   aerohopf_warnings(${name})
-  add_dependencies(${name} aerohopf)
+  # Tests that run the CLI (AEROHOPF_BINARY) need it built; unit tests never do, so building just
+  # them (aerohopf_tests_unit, below: scripts/test's sanitizer stage) skips the application.
+  if(NOT label STREQUAL "unit")
+    add_dependencies(${name} aerohopf)
+  endif()
   if(label STREQUAL "long")
     set(timeout 7200)  # long cases (e.g. AGARD coarse Hopf, ~20-30 min) outlast scripts/test's default
   else()
     set(timeout 1500)
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout} DISCOVERY_TIMEOUT 60)
+  # One build target per label, e.g. `cmake --build build/sanitize --target aerohopf_tests_unit`
+  # builds just the unit-test executables (and what they link): scripts/test's sanitizer stage.
+  if(NOT TARGET aerohopf_tests_${label})
+    add_custom_target(aerohopf_tests_${label})
+  endif()
+  add_dependencies(aerohopf_tests_${label} ${name})
 endfunction()
 
 add_subdirectory(core)
