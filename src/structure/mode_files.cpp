@@ -153,6 +153,8 @@ ModeSet read_csv_modes(const std::string& path) {
       if (colon == std::string::npos) continue;
       const std::string key = trim(body.substr(0, colon)), val = body.substr(colon + 1);
       if (key != "frequencies_hz" && key != "generalized_masses" && key != "grid") continue;
+      AEROHOPF_CHECK(m.points.empty(), "{}:{}: '# {}:' after the first data row (the header lines come first)", path,
+                     lineno, key);
       AEROHOPF_CHECK(parse_numbers(trim(val), 0, v), "{}:{}: '{}' must be followed by numbers, got '{}'", path,
                      lineno, key, trim(val));
       if (key == "frequencies_hz") {
