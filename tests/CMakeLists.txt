@@ -26,6 +26,11 @@ function(aerohopf_test name label)
   else()
     set(timeout 1500)
   endif()
+  if(AEROHOPF_SANITIZE OR AEROHOPF_FUZZ)
+    # ASan + UBSan at -O1 run the solvers several times slower (AgardTransient: 239 s in build/test,
+    # over 1500 s in build/sanitize on a busy machine).
+    math(EXPR timeout "${timeout} * 4")
+  endif()
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout} DISCOVERY_TIMEOUT 60)
   # One build target per label, e.g. `cmake --build build/sanitize --target aerohopf_tests_unit`
   # builds just the unit-test executables (and what they link): scripts/test's sanitizer stage.
