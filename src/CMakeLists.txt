@@ -27,7 +27,7 @@ foreach(lib umfpack amd suitesparseconfig)
 endforeach()
 
 aerohopf_module(linalg
-  SOURCES linalg/block_sparse.cpp linalg/block_ilu.cpp linalg/sparse_lu.cpp
+  SOURCES linalg/block_sparse.cpp linalg/block_ilu.cpp linalg/multigrid.cpp linalg/sparse_lu.cpp
   PUBLIC_DEPS aerohopf::core
   PRIVATE_DEPS ${AEROHOPF_KLU_LIBRARIES})
 target_include_directories(aerohopf_linalg PRIVATE ${AEROHOPF_KLU_INCLUDE_DIR})
@@ -47,7 +47,7 @@ aerohopf_module(structure
 
 aerohopf_module(flow
   SOURCES flow/flux.cpp flow/flow_options.cpp flow/geometry.cpp flow/ghosts.cpp flow/euler_system.cpp
-          flow/jacobian.cpp flow/steady_solver.cpp flow/forces.cpp flow/grid_derivative.cpp
+          flow/jacobian.cpp flow/multigrid_levels.cpp flow/steady_solver.cpp flow/forces.cpp flow/grid_derivative.cpp
   PUBLIC_DEPS aerohopf::grid aerohopf::linalg aerohopf::sundials)
 
 # Generic stability core (issue 5): DynamicalSystem, eigen start, Hopf system, steady state.

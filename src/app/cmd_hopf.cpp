@@ -7,6 +7,8 @@
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
+#include "progress.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -81,6 +83,11 @@ HopfCase read_hopf_case(const CaseFile& cf) {
   h.transfer.stored_operator = h.dynamics.float_newton_matrix;  // "dual": the p-k table without it too
   h.dynamics.preconditioner_fill = hs.get_int("preconditioner_fill", h.dynamics.preconditioner_fill, 0, 3);
   h.transfer.preconditioner_fill = h.dynamics.preconditioner_fill;
+  h.dynamics.multigrid = flow::read_multigrid_settings(hs, "flow_preconditioner", h.dynamics.multigrid);
+  if (h.dynamics.multigrid.on && h.dynamics.preconditioner_fill > 0)
+    fail("{}: preconditioner_fill = {} needs flow_preconditioner = \"ilu\" (the multigrid smooths without fill)",
+         hs.where("preconditioner_fill"), h.dynamics.preconditioner_fill);
+  h.transfer.multigrid = h.dynamics.multigrid;
   h.eig.krylov_dim = hs.get_int("eigen_krylov_dim", 30, 4, 500);
   h.eig.n_wanted = hs.get_int("eigen_wanted", 4, 1, 50);
   h.tol = hs.get_double("tolerance", 1e-10, 1e-14, 1e-2);
@@ -200,12 +207,24 @@ stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDyna
   Stopwatch table_clock;
   const coupling::AeroTransfer H(dyn.system(), w0.data(), 0.0, omega_max, hc.transfer,
                                  [&](int j, double omega, int its) {
+                                   const double t = table_clock.seconds();
                                    spdlog::info("aerodynamic transfer H(i omega) {}/{} at omega = {:.5g}: {} GMRES "
-                                                "iterations ({:.1f} s)",
-                                                j + 1, hc.transfer.points, omega, its, table_clock.seconds());
+                                                "iterations ({:.1f} s; {})",
+                                                j + 1, hc.transfer.points, omega, its, t,
+                                                time_left(t, j + 1, hc.transfer.points));
                                  });
+  // The refinement's direct evaluations (n flow solves each) are the start's longest stretch.
+  coupling::PkOptions pk = hc.pk;
+  Stopwatch refine_clock;
+  pk.refine_progress = [&](int e, double omega, double mismatch) {
+    const double t = refine_clock.seconds();
+    spdlog::info("p-k crossing refinement: direct evaluation {} (at most {}) of H(i omega) at omega = {:.8g}, frequency "
+                 "mismatch {:.2e} (tolerance {:.0e}); {:.1f} s, {} at most",
+                 e, pk.refine_evaluations, omega, mismatch, pk.refine_tol, t, time_left(t, e, pk.refine_evaluations));
+  };
   const coupling::PkStart st =
-      coupling::pk_hopf_start(dyn, H, w0, p, k, values, hc.pk, [&](const coupling::PkSweepPoint& pt) {
+      coupling::pk_hopf_start(dyn, H, w0, p, k, values, pk, [&](const coupling::PkSweepPoint& pt) {
+        refine_clock.reset();  // the sweep is cheap (H interpolated): the refinement follows its last point
         if (pt.critical < 0) {
           spdlog::warn("sweep {} = {:.6g}: no branch converged ({})", name, pt.value,
                        pt.branches.empty() ? "" : pt.branches[0].message);
@@ -298,9 +317,16 @@ std::vector<double> steady_equilibrium(const coupling::AeroelasticSystem& sys, s
     flow.set_free_stream(wf.data());
   }
   Stopwatch clock;
-  const flow::SteadyResult st = flow::solve_steady(flow, wf, sopts, [](const flow::SteadyStep& s) {
-    spdlog::debug("steady step {}: order {}, residual {:.3e}, CFL {:.3g}, {} GMRES (drop {:.1e}), relaxation {:.2f}",
-                  s.step, s.order, s.residual, s.cfl, s.linear_iterations, s.linear_drop, s.relaxation);
+  // Every step at debug level; at info level at most one line every 10 s, so that long solves
+  // (a fine grid, a cold start) show their progress and a trace's short warm solves stay quiet.
+  double residual0 = 0.0, last_info = 0.0;
+  const flow::SteadyResult st = flow::solve_steady(flow, wf, sopts, [&](const flow::SteadyStep& s) {
+    residual0 = std::max(residual0, s.residual);
+    const auto level = s.wall_s - last_info >= 10.0 ? spdlog::level::info : spdlog::level::debug;
+    if (level == spdlog::level::info) last_info = s.wall_s;
+    spdlog::log(level, "steady flow at M = {:.6g}, step {}: order {}, residual {:.3e}, CFL {:.3g}, {} GMRES; {}",
+                flow.options().mach, s.step, s.order, s.residual, s.cfl, s.linear_iterations,
+                steady_progress(s, residual0, sopts.drop_orders));
   });
   if (!st.converged) fail("the steady flow at M = {:.6g} did not converge: {}", flow.options().mach, st.message);
   spdlog::info("steady flow at M = {:.6g}: {:.1f} orders in {} steps ({:.1f} s)", flow.options().mach, st.drop_orders, st.steps,
@@ -323,6 +349,22 @@ stability::HopfOptions hopf_options(const HopfCase& hc, const coupling::Aeroelas
   double worst = 0.0;
   for (double v : r0) worst = std::max(worst, std::abs(v));
   ho.equilibrium_tol = std::max(ho.equilibrium_tol, 2.0 * worst);
+  // One line per Newton step: the residual against the tolerance, and the steps still needed
+  // estimated from the last contraction (linear; Newton's quadratic convergence needs fewer).
+  auto clock = std::make_shared<Stopwatch>();
+  auto previous = std::make_shared<double>(0.0);
+  ho.progress = [clock, previous, tol = hc.tol](long step, double residual, long gmres) {
+    if (step == 0) clock->reset();
+    std::string left;
+    if (step > 0 && *previous > residual && residual > tol) {
+      const double steps = std::ceil(std::log(tol / residual) / std::log(residual / *previous));
+      left = fmt::format("; about {:.0f} more step{}, {}", steps, steps == 1.0 ? "" : "s",
+                         time_left(clock->seconds(), static_cast<double>(step), static_cast<double>(step) + steps));
+    }
+    spdlog::info("Hopf Newton step {}: residual {:.3e} (tolerance {:.1e}), {} GMRES iterations in the last step, {:.1f} s{}",
+                 step, residual, tol, gmres, clock->seconds(), left);
+    *previous = residual;
+  };
   // auto: the exact (sparse LU) preconditioner on small systems only; its fill grows fast in 3D.
   const bool exact = hc.preconditioner == "exact" || (hc.preconditioner == "auto" && dyn.size() <= 5000);
   // The exact level of the Hopf preconditioner needs the sparse LU (stability::HopfOptions::retry_level).

@@ -2,6 +2,8 @@
 // surface.csv (x, y, z, Cp per wall face), history.csv and VTK flow fields.
 #include <spdlog/spdlog.h>
 
+#include "progress.hpp"
+
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -54,9 +56,12 @@ void run_steady(const CaseArgs& a) {
                flow::flux_name(fopts.flux), fopts.order, sys.n_cells());
   std::vector<double> w(sys.size());
   sys.set_free_stream(w.data());
-  const flow::SteadyResult res = flow::solve_steady(sys, w, sopts, [](const flow::SteadyStep& s) {
-    spdlog::info("step {:3d}  order {}  residual {:.3e}  CFL {:9.3g}  GMRES {:3d} (x{:.1e})  relax {:.2f}  {:.1f} s", s.step,
-                 s.order, s.residual, s.cfl, s.linear_iterations, s.linear_drop, s.relaxation, s.wall_s);
+  double residual0 = 0.0;
+  const flow::SteadyResult res = flow::solve_steady(sys, w, sopts, [&](const flow::SteadyStep& s) {
+    residual0 = std::max(residual0, s.residual);
+    spdlog::info("step {:3d}  order {}  residual {:.3e}  CFL {:9.3g}  GMRES {:3d} (x{:.1e})  relax {:.2f}  {:.1f} s  ({})",
+                 s.step, s.order, s.residual, s.cfl, s.linear_iterations, s.linear_drop, s.relaxation, s.wall_s,
+                 steady_progress(s, residual0, sopts.drop_orders));
   });
   const auto faces = flow::wall_faces(sys, w.data());
   const auto coef = flow::force_coefficients(sys, faces);

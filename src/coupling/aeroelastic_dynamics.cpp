@@ -22,9 +22,11 @@ using detail::FlowShiftedIlu;
 class CoupledBlockPreconditioner : public stability::ShiftedSolver {
  public:
   CoupledBlockPreconditioner(const AeroelasticSystem& sys, const double* w, double mu, Complex sigma,
-                             const Eigen::MatrixXd& Js, const Eigen::MatrixXd* afs, const Eigen::MatrixXd* dqds, int fill)
+                             const Eigen::MatrixXd& Js, const Eigen::MatrixXd* afs, const Eigen::MatrixXd* dqds, int fill,
+                             const flow::MultigridSettings& multigrid)
       : nf_(sys.n_flow()), ns_(2 * sys.n_modes()) {
-    flow_ = std::make_unique<FlowShiftedIlu>(detail::first_order_flow_jacobian(sys, w, fill), sigma, sys.flow(), fill);
+    flow_ = std::make_unique<FlowShiftedIlu>(detail::first_order_flow_jacobian(sys, w, fill), sigma, sys.flow(), fill,
+                                             multigrid);
     Eigen::MatrixXd own_afs, own_dqds;
     if (afs == nullptr || dqds == nullptr) sys.structure_derivatives(w, &own_afs, &own_dqds);
     const Eigen::MatrixXd& Afs = afs && dqds ? *afs : own_afs;
@@ -93,7 +95,7 @@ class ExactShiftedSolver : public stability::ShiftedSolver {
       : dyn_(dyn), sys_(dyn.system()), w_(w, w + sys_.size()), p_(p), sigma_(sigma),
         pre_(coupled_block_preconditioner(sys_, w, p[0], sigma,
                                           dyn.structure_state_jacobian(AeroelasticDynamics::speed_ratio(p)), nullptr,
-                                          nullptr, o.preconditioner_fill)),
+                                          nullptr, o.preconditioner_fill, o.multigrid)),
         ko_{} {
     ko_.restart = o.restart;
     ko_.max_iters = o.max_iters;
@@ -156,8 +158,9 @@ class ExactShiftedSolver : public stability::ShiftedSolver {
 std::unique_ptr<stability::ShiftedSolver> coupled_block_preconditioner(const AeroelasticSystem& sys, const double* w,
                                                                        double mu, Complex sigma, const Eigen::MatrixXd& Js,
                                                                        const Eigen::MatrixXd* afs,
-                                                                       const Eigen::MatrixXd* dqds, int fill) {
-  return std::make_unique<CoupledBlockPreconditioner>(sys, w, mu, sigma, Js, afs, dqds, fill);
+                                                                       const Eigen::MatrixXd* dqds, int fill,
+                                                                       const flow::MultigridSettings& multigrid) {
+  return std::make_unique<CoupledBlockPreconditioner>(sys, w, mu, sigma, Js, afs, dqds, fill, multigrid);
 }
 
 Eigen::MatrixXd AeroelasticDynamics::structure_state_jacobian(double r) const {
@@ -368,7 +371,7 @@ std::unique_ptr<stability::ShiftedSolver> AeroelasticDynamics::shifted_solver(co
                                                                               stability::JacobianLevel level) const {
   if (level == stability::JacobianLevel::Approximate)
     return coupled_block_preconditioner(sys_, w, p[0], sigma, structure_state_jacobian(speed_ratio(p)),
-                                        &blocks(w).Afs, &blocks(w).dQds, opts_.preconditioner_fill);
+                                        &blocks(w).Afs, &blocks(w).dQds, opts_.preconditioner_fill, opts_.multigrid);
   if (size() <= opts_.direct_limit) return stability::DynamicalSystem::shifted_solver(w, p, sigma, level);
   return std::make_unique<ExactShiftedSolver>(*this, w, p, sigma, opts_);
 }

@@ -2,7 +2,9 @@
 // Internal to the coupling module: the float block ILU(0) of the shifted first-order flow
 // Jacobian A_ff - sigma I: real, or for complex sigma the block D-ILU (linalg::ShiftedBlockDilu:
 // A's real off-diagonal blocks in float and complex<float> pivots, 800 bytes per cell against
-// 1400 for complex ILU(0) factors; the same preconditioner on the face-neighbour stencil).
+// 1400 for complex ILU(0) factors; the same preconditioner on the face-neighbour stencil), or the
+// aggregation multigrid cycle with D-ILU smoothing (linalg::ShiftedMultigrid), which keeps A.
+#include <memory>
 #include <algorithm>
 #include <complex>
 #include <utility>
@@ -12,7 +14,9 @@
 #include "aerohopf/coupling/aeroelastic_system.hpp"
 #include "aerohopf/flow/euler_system.hpp"
 #include "aerohopf/flow/jacobian.hpp"
+#include "aerohopf/flow/multigrid_levels.hpp"
 #include "aerohopf/linalg/block_ilu.hpp"
+#include "aerohopf/linalg/multigrid.hpp"
 
 namespace aerohopf::coupling::detail {
 
@@ -36,10 +40,27 @@ class FlowShiftedIlu {
   /// A singular pivot is reported with its cell of `flow`.
   /// With fill > 0, A must have the pattern of ILU(fill) (first_order_flow_jacobian); a complex
   /// shift is then factored by complex block ILU on it (ILU(fill) of A - sigma I), not D-ILU.
+  /// With `multigrid` on, the multigrid cycle instead (fill must be 0; A is kept, moved in from
+  /// an rvalue float Jacobian). solve() is then safe from several threads at once.
   template <class M>
-  FlowShiftedIlu(M&& A, Complex sigma, const flow::EulerSystem& flow, int fill = 0)
+  FlowShiftedIlu(M&& A, Complex sigma, const flow::EulerSystem& flow, int fill = 0, const flow::MultigridSettings& multigrid = flow::MultigridSettings::off())
       : complex_(sigma.imag() != 0.0), filled_(fill > 0) {
     try {
+      if (multigrid.on) {
+        AEROHOPF_CHECK(fill == 0, "the multigrid preconditioner smooths by D-ILU without fill (preconditioner_fill = {})",
+                       fill);
+        if constexpr (std::is_same_v<std::decay_t<M>, flow::FloatBlockMatrix>) {
+          kept_ = std::forward<M>(A);
+        } else {
+          kept_ = flow::FloatBlockMatrix::same_pattern(A);
+          for (int idx = 0; idx < A.nnz_blocks(); ++idx) kept_.block_at(idx) = A.block_at(idx).template cast<float>();
+        }
+        mg_ = std::make_unique<linalg::ShiftedMultigrid<kNv>>(
+            flow::multigrid_levels(flow, multigrid.max_levels, multigrid.coarsest_cells), multigrid.cycle);
+        mg_->set_operator(kept_);
+        mg_->factor(sigma);
+        return;
+      }
       if (!complex_) {
         real_.factor_shifted(std::forward<M>(A), static_cast<float>(sigma.real()));
         return;
@@ -51,12 +72,19 @@ class FlowShiftedIlu {
       }
       complex_ilu_.factor(std::forward<M>(A), sigma);
     } catch (const linalg::SingularPivot& e) {
+      if (mg_ && mg_->failed_level() > 0)
+        fail("{} (A - ({:.6g} + {:.6g}i) I, the first-order flow Jacobian, at the multigrid's coarse level {} of {} cells)",
+             e.what(), sigma.real(), sigma.imag(), mg_->failed_level(), mg_->level_rows(mg_->failed_level()));
       fail("{} (A - ({:.6g} + {:.6g}i) I, the first-order flow Jacobian, at {})", e.what(), sigma.real(), sigma.imag(),
            flow.cell_name(static_cast<std::size_t>(e.row())));
     }
   }
 
   void solve(const double* r_re, const double* r_im, double* z_re, double* z_im) const {
+    if (mg_) {
+      mg_->solve(r_re, r_im, z_re, z_im);
+      return;
+    }
     if (!complex_) {
       real_.solve(r_re, z_re);
       // A real right-hand side (the time integrators' preconditioner passes r_im = 0) needs one
@@ -85,6 +113,8 @@ class FlowShiftedIlu {
   linalg::ShiftedBlockDilu<kNv> complex_ilu_;
   linalg::BlockIlu0<kNv, std::complex<float>> filled_ilu_;
   mutable std::vector<Complex> scratch_;  // solve()'s interleaved copy (filled_ only; not thread-safe)
+  flow::FloatBlockMatrix kept_;           // A, for the multigrid cycle's defects
+  std::unique_ptr<linalg::ShiftedMultigrid<kNv>> mg_;
 };
 
 }  // namespace aerohopf::coupling::detail

@@ -193,12 +193,13 @@ AeroTransfer::AeroTransfer(const AeroelasticSystem& sys, const double* w0, doubl
 }
 
 std::unique_ptr<detail::FlowShiftedIlu> AeroTransfer::preconditioner(double omega) const {
-  if (opts_.order == 1) return std::make_unique<detail::FlowShiftedIlu>(A_, Complex(0.0, omega), sys_.flow());
+  if (opts_.order == 1)
+    return std::make_unique<detail::FlowShiftedIlu>(A_, Complex(0.0, omega), sys_.flow(), 0, opts_.multigrid);
   // (The second-order operator's own blocks on this stencil instead: GMRES(20) stalls at 0.97 of
   // ||b|| on AGARD coarse at the lowest table frequency. The first-order Jacobian it is.)
   const int fill = opts_.preconditioner_fill;
   return std::make_unique<detail::FlowShiftedIlu>(detail::first_order_flow_jacobian(sys_, w0_.data(), fill),
-                                                  Complex(0.0, omega), sys_.flow(), fill);
+                                                  Complex(0.0, omega), sys_.flow(), fill, opts_.multigrid);
 }
 
 std::vector<std::function<void(const double*, double*)>> AeroTransfer::exact_products() const {
@@ -400,6 +401,7 @@ void refine_crossing(const AeroelasticDynamics& dyn, const AeroTransfer& H, cons
     ++evaluations;
     if (!frozen_crossing(dyn, Hs, p, k, xt, trial)) return;  // keep the last good crossing
     const double g1 = trial.lambda.imag() - w1;
+    if (o.refine_progress) o.refine_progress(evaluations, w1, std::abs(g1) / w1);
     x = xt;
     e = trial;
     if (std::abs(g1) <= o.refine_tol * w1) return;

@@ -6,7 +6,9 @@
 #include "aerohopf/core/error.hpp"
 #include "aerohopf/core/resources.hpp"
 #include "aerohopf/flow/jacobian.hpp"
+#include "aerohopf/flow/multigrid_levels.hpp"
 #include "aerohopf/linalg/block_ilu.hpp"
+#include "aerohopf/linalg/multigrid.hpp"
 #include "aerohopf/sundials/krylov.hpp"
 
 namespace aerohopf::flow {
@@ -23,6 +25,7 @@ SteadyOptions read_steady_options(const Section& s) {
   const std::string op = s.get_choice("operator", "matrix_free", {"first_order", "matrix_free", "exact"});
   o.op = op == "first_order" ? NewtonOperator::FirstOrder : op == "exact" ? NewtonOperator::Exact : NewtonOperator::MatrixFree;
   o.preconditioner_fill = s.get_int("preconditioner_fill", o.preconditioner_fill, 0, 3);
+  o.multigrid = read_multigrid_settings(s, "preconditioner", o.multigrid);
   o.krylov_restart = s.get_int("krylov_restart", o.krylov_restart, 2, 1000);
   o.single_precision_preconditioner =
       s.get_choice("preconditioner_precision", "single", {"single", "double"}) == "single";
@@ -149,6 +152,15 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
   std::unique_ptr<BlockMatrix> J2;
   if (opts.op == NewtonOperator::Exact) J2 = std::make_unique<BlockMatrix>(jacobian_pattern(sys, 2));
   linalg::BlockIlu0<kNumVars, T> ilu;
+  // Multigrid (float only): its V-cycle multiplies by the Newton matrix, so that matrix is kept
+  // (in P itself, or in M when P is kept between assemblies) beside the smoothers' factors.
+  std::unique_ptr<linalg::AggregationMultigrid<kNumVars>> mg;
+  linalg::BlockSparseMatrix<kNumVars, T> M;
+  if constexpr (std::is_same_v<T, float>) {
+    if (opts.multigrid.on && !keep_a1)
+      mg = std::make_unique<linalg::AggregationMultigrid<kNumVars>>(
+          multigrid_levels(sys, opts.multigrid.max_levels, opts.multigrid.coarsest_cells), opts.multigrid.cycle);
+  }
   sundials::Context ctx;
   sundials::KrylovOptions ko;
   ko.restart = opts.krylov_restart;
@@ -225,6 +237,18 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
         shift_in_place(A1);
         ilu.factor(A1);
         shift_in_place(A1);  // -(S - A1) + S = A1 again
+      } else if (mg) {
+        if constexpr (std::is_same_v<T, float>) {
+          update(P, opts.preconditioner_interval);
+          if (opts.preconditioner_interval > 1) {
+            M = P;
+            shift_in_place(M);
+            mg->factor(M);
+          } else {
+            shift_in_place(P);  // reassembled at the next step
+            mg->factor(P);
+          }
+        }
       } else if (opts.preconditioner_interval > 1) {
         // Near convergence the Jacobian hardly moves (a trace's warm start, AGARD coarse: 0.5 s an
         // assembly, a third of a step).
@@ -239,6 +263,9 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
         ilu.factor(std::move(P));
       }
     } catch (const linalg::SingularPivot& e) {
+      if (mg && mg->failed_level() > 0)
+        fail("steady step {} (CFL {:.3g}): {} of the multigrid preconditioner's coarse level {} ({} aggregated cells)",
+             step, cfl, e.what(), mg->failed_level(), mg->level_rows(mg->failed_level()));
       fail("steady step {} (CFL {:.3g}): {}, at {}", step, cfl, e.what(), sys.cell_name(static_cast<std::size_t>(e.row())));
     }
     res.ilu_s += t.seconds();
@@ -260,7 +287,10 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
       for (std::size_t c = 0; c < sys.n_cells(); ++c)
         for (int v = 0; v < kNumVars; ++v) y[kNumVars * c + v] = shift[c] * x[kNumVars * c + v] - y[kNumVars * c + v];
     };
-    const auto precond = [&](const double* x, double* y) { ilu.solve(x, y); };
+    const auto precond = [&](const double* x, double* y) {
+      if (mg) mg->solve(x, y);
+      else ilu.solve(x, y);
+    };
     std::fill(dw.begin(), dw.end(), 0.0);
     t.reset();
     const sundials::KrylovResult kr = gmres.solve(apply, precond, r.data(), dw.data());
@@ -336,8 +366,10 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
 
 SteadyResult solve_steady(EulerSystem& sys, std::vector<double>& w, const SteadyOptions& opts,
                           const std::function<void(const SteadyStep&)>& progress) {
-  return opts.single_precision_preconditioner ? solve_steady_in<float>(sys, w, opts, progress)
-                                              : solve_steady_in<double>(sys, w, opts, progress);
+  // Multigrid's levels are float.
+  return opts.single_precision_preconditioner || (opts.multigrid.on && opts.op != NewtonOperator::FirstOrder)
+             ? solve_steady_in<float>(sys, w, opts, progress)
+             : solve_steady_in<double>(sys, w, opts, progress);
 }
 
 }  // namespace aerohopf::flow

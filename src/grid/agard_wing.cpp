@@ -17,8 +17,11 @@ AgardWingParams agard_preset(const std::string& name) {
   } else if (name == "medium") {
     p.o.n_around = 97, p.o.n_normal = 32, p.o.first_spacing = 0.002;
     p.n_span_wing = 47, p.n_span_beyond = 14;
+  } else if (name == "fine") {
+    p.o.n_around = 193, p.o.n_normal = 62, p.o.first_spacing = 0.001;
+    p.n_span_wing = 92, p.n_span_beyond = 27;
   } else {
-    fail("unknown AGARD grid preset '{}' (accepted: tiny, coarse, medium)", name);
+    fail("unknown AGARD grid preset '{}' (accepted: tiny, coarse, medium, fine)", name);
   }
   return p;
 }

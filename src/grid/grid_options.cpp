@@ -27,7 +27,7 @@ GridOptions read_grid_options(const Section& s) {
   const std::string type = s.get_choice("type", "agard445", {"agard445", "aerofoil", "plot3d"});
   if (type == "agard445") {
     o.source = GridSource::Agard445;
-    o.preset = s.get_choice("preset", "coarse", {"tiny", "coarse", "medium"});
+    o.preset = s.get_choice("preset", "coarse", {"tiny", "coarse", "medium", "fine"});
     AgardWingParams& p = o.agard;
     p = agard_preset(o.preset);
     p.root_chord_m = s.get_double("root_chord_m", p.root_chord_m, 1e-6, 1e6);

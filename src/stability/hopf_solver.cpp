@@ -134,6 +134,7 @@ HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const H
       prob.setup = [&](const double* x) { op.setup(x); };
       prob.precondition = [&](const double*, const double* r, double* z) { op.precondition(r, z); };
       prob.precondition_in_place = options.form == HopfForm::Reduced;  // HopfOperator::precondition
+      prob.on_step = options.progress;
       sun::Context ctx;
       // Continued past stalls (newton_krylov_past_stalls): the step still needed can be below
       // step_tol when the start is already that close (the p-k start matches the Hopf point to

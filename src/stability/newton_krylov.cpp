@@ -73,6 +73,9 @@ struct Session {
       last_f_norm = scaled_max(f.data());
     }
     result->residual_history.push_back(last_f_norm);
+    if (problem->on_step)
+      problem->on_step(static_cast<long>(result->residual_history.size()) - 1, last_f_norm,
+                       result->linear_iterations_per_step.empty() ? 0L : result->linear_iterations_per_step.back());
     memory_probe("Newton step start");
   }
 };

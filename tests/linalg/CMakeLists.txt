@@ -1,3 +1,4 @@
 aerohopf_test(test_linalg_block_sparse unit test_block_sparse.cpp)
 aerohopf_test(test_linalg_block_ilu unit test_block_ilu.cpp)
 aerohopf_test(test_linalg_sparse_lu unit test_sparse_lu.cpp)
+aerohopf_test(test_linalg_multigrid unit test_multigrid.cpp)

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "aerohopf/coupling/aeroelastic_system.hpp"
+#include "aerohopf/flow/multigrid_levels.hpp"
 #include "aerohopf/stability/dynamical_system.hpp"
 
 namespace aerohopf::coupling {
@@ -36,6 +37,9 @@ struct ShiftedSolveOptions {
   /// The block preconditioner's flow block: 0, block D-ILU of the first-order Jacobian shifted
   /// (no fill); k, complex block ILU(k) of it.
   int preconditioner_fill = 0;
+  /// The flow block by the multigrid cycle with D-ILU smoothing (flow/multigrid_levels.hpp;
+  /// needs preconditioner_fill 0), or by block ILU alone.
+  flow::MultigridSettings multigrid = flow::MultigridSettings::shifted();
   int restart = 60;          ///< Exact level: GMRES(m) on the real 2N form
   int max_iters = 1200;
   double rel_tol = 1e-10;
@@ -113,12 +117,14 @@ class AeroelasticDynamics : public stability::DynamicalSystem {
 /// The block-LU preconditioner of (A - sigma I) described above, built at (w, mu); `Js` is the
 /// structure's own dR_s/ds (the speed ratio's scaling applied), `afs` and `dqds` A_fs and
 /// dQ/d(q, qdot) at w if the caller has them (else both are computed, about 2.5 n residuals);
-/// `fill` the flow block's level of ILU fill (ShiftedSolveOptions::preconditioner_fill).
+/// `fill` the flow block's level of ILU fill and `multigrid` its multigrid
+/// (ShiftedSolveOptions::preconditioner_fill, multigrid).
 std::unique_ptr<stability::ShiftedSolver> coupled_block_preconditioner(const AeroelasticSystem& sys, const double* w,
                                                                        double mu, std::complex<double> sigma,
                                                                        const Eigen::MatrixXd& Js,
                                                                        const Eigen::MatrixXd* afs = nullptr,
                                                                        const Eigen::MatrixXd* dqds = nullptr,
-                                                                       int fill = 0);
+                                                                       int fill = 0,
+                                                                       const flow::MultigridSettings& multigrid = {});
 
 }  // namespace aerohopf::coupling

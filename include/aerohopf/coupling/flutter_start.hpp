@@ -50,6 +50,8 @@ struct TransferOptions {
   /// The flow solves' preconditioner: block ILU of this level of fill of the first-order Jacobian
   /// (order 2; 0: block D-ILU without fill).
   int preconditioner_fill = 0;
+  /// ... or the multigrid cycle with D-ILU smoothing (flow/multigrid_levels.hpp; fill 0).
+  flow::MultigridSettings multigrid = flow::MultigridSettings::shifted();
   /// Order 2: keep the operator assembled in float (13 blocks per cell), or apply the exact
   /// product matrix-free (less memory, dearer iterations; hopf.newton_products = "dual").
   bool stored_operator = true;
@@ -122,6 +124,9 @@ struct PkOptions {
   /// start carries no interpolation error (0: keep the interpolated crossing).
   int refine_evaluations = 4;
   double refine_tol = 1e-7;  ///< relative frequency mismatch that ends the refinement
+  /// Called after each direct evaluation of the refinement: its number, omega and the relative
+  /// frequency mismatch |Im lambda - omega| / omega found there. May be empty.
+  std::function<void(int evaluation, double omega, double mismatch)> refine_progress;
 };
 
 struct PkEigenvalue {

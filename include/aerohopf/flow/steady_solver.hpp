@@ -10,6 +10,7 @@
 
 #include "aerohopf/core/case_file.hpp"
 #include "aerohopf/flow/euler_system.hpp"
+#include "aerohopf/flow/multigrid_levels.hpp"
 
 namespace aerohopf::flow {
 
@@ -33,6 +34,9 @@ struct SteadyOptions {
   /// The default stays 0: a solve ends anywhere in the last step's two orders, and with ILU(1)
   /// the Isogai slab's equilibrium ended above the reduced Hopf form's 1e-8 (inf-norm 6.4e-7).
   int preconditioner_fill = 0;
+  /// The preconditioner: aggregation multigrid (a V-cycle over the 2 x 2 x 2 agglomerated grids,
+  /// block ILU smoothing, flow/multigrid_levels.hpp) or block ILU alone (multigrid.on false).
+  MultigridSettings multigrid;
   int krylov_restart = 30;       ///< GMRES(m): m + 1 Krylov vectors dominate the memory
   bool single_precision_preconditioner = true;  ///< float block ILU: half the memory of double
   int krylov_max_iters = 120;

@@ -39,7 +39,8 @@ struct AgardWingParams {
 };
 
 /// Named presets: "tiny" (< 5,000 cells), "coarse" (~27,000 points, ~1,100 wall points),
-/// "medium" (~190,000 points, ~4,500 wall points). Throws aerohopf::Error for other names.
+/// "medium" (~190,000 points, ~4,500 wall points), "fine" (~1,440,000 points, ~17,800 wall
+/// points: the paper's fine grid). Throws aerohopf::Error for other names.
 AgardWingParams agard_preset(const std::string& name);
 
 /// The AGARD 445.6 wing grid, lengths in root chords (reference_length_m = root chord).

@@ -36,6 +36,8 @@ struct HopfOptions {
   HopfForm form = HopfForm::Reduced;
   std::size_t k_mu = 0;   ///< which parameter is mu
   NewtonOptions newton;   ///< tolerances, Krylov method; the first attempt uses full Newton steps
+  /// Called as each Newton step of an attempt starts (NewtonProblem::on_step). May be empty.
+  std::function<void(long step, double residual, long gmres)> progress;
   /// Jacobian of the shifted solver used as preconditioner in the first attempt.
   JacobianLevel preconditioner_level = JacobianLevel::Approximate;
   /// After a failed attempt, retry from the guess with line search and the preconditioner

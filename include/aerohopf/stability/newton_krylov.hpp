@@ -22,6 +22,9 @@ struct NewtonProblem {
   std::function<void(const double* u, const double* r, double* z)> precondition;
   /// precondition() accepts z == r: the solver then keeps no scratch vector for it.
   bool precondition_in_place = false;
+  /// Called as each Newton step starts: its number (0: the initial guess), ||D_F F||_inf there,
+  /// and the GMRES iterations of the step that led to it (0 for the first). May be empty.
+  std::function<void(long step, double residual, long gmres)> on_step;
 };
 
 struct NewtonOptions {

@@ -1,0 +1,46 @@
+#pragma once
+// The coarse levels of the flow Jacobian's multigrid preconditioner (linalg/multigrid.hpp):
+// each block's cells agglomerated 2 x 2 x 2 (an odd count leaves one aggregate of 3 along
+// that index; an index with one cell is not coarsened), level after level, with each cell's
+// volume share as its restriction weight.
+#include <vector>
+
+#include "aerohopf/core/case_file.hpp"
+#include "aerohopf/flow/euler_system.hpp"
+#include "aerohopf/linalg/multigrid.hpp"
+
+namespace aerohopf::flow {
+
+/// The multigrid preconditioner's settings, shared by the steady solver, the Hopf solver's
+/// shifted solves, the p-k table and the transients' Newton iterations.
+struct MultigridSettings {
+  bool on = true;            ///< false: block ILU alone
+  int max_levels = 10;       ///< at most this many coarse levels ...
+  int coarsest_cells = 2000; ///< ... down to the first with at most this many cells
+  /// Two ILU steps before and after each coarse correction, the correction scaled by 1.5 (the
+  /// agglomerated operator under-represents the fine grid's dissipation), a V-cycle.
+  linalg::MultigridOptions cycle{2, 20000, 1.5, 1};
+  /// For the shifted complex solves (Hopf, p-k table, transients): one smoothing step, their
+  /// D-ILU solves and defects being complex (twice a real one's work).
+  static MultigridSettings shifted() {
+    MultigridSettings s;
+    s.cycle.smoothing = 1;
+    return s;
+  }
+  static MultigridSettings off() {
+    MultigridSettings s;
+    s.on = false;
+    return s;
+  }
+};
+
+/// Reads `key` ("multigrid" | "ilu"), multigrid_levels, multigrid_coarsest, multigrid_smoothing,
+/// multigrid_correction and multigrid_cycle.
+/// Absent keys keep the values of `defaults`.
+MultigridSettings read_multigrid_settings(const Section& s, const char* key, const MultigridSettings& defaults);
+
+/// Up to max_levels coarsenings, stopping at the first level of at most coarsest_cells cells
+/// or when no block can be coarsened further.
+std::vector<linalg::Aggregation> multigrid_levels(const EulerSystem& sys, int max_levels, int coarsest_cells);
+
+}  // namespace aerohopf::flow
