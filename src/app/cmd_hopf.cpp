@@ -83,11 +83,15 @@ HopfCase read_hopf_case(const CaseFile& cf) {
   h.transfer.stored_operator = h.dynamics.float_newton_matrix;  // "dual": the p-k table without it too
   h.dynamics.preconditioner_fill = hs.get_int("preconditioner_fill", h.dynamics.preconditioner_fill, 0, 3);
   h.transfer.preconditioner_fill = h.dynamics.preconditioner_fill;
+  // The Hopf Newton steps' (and the transients') flow block, and the p-k table's. The multigrid
+  // cycle pays in the table (AGARD medium: the start in 456 s against 1,090 s with D-ILU) but not
+  // in the Hopf steps (medium: 125 s against 72 s; docs/performance.md).
   h.dynamics.multigrid = flow::read_multigrid_settings(hs, "flow_preconditioner", h.dynamics.multigrid);
-  if (h.dynamics.multigrid.on && h.dynamics.preconditioner_fill > 0)
-    fail("{}: preconditioner_fill = {} needs flow_preconditioner = \"ilu\" (the multigrid smooths without fill)",
+  h.transfer.multigrid = flow::read_multigrid_settings(hs, "transfer_preconditioner", h.transfer.multigrid);
+  if ((h.dynamics.multigrid.on || h.transfer.multigrid.on) && h.dynamics.preconditioner_fill > 0)
+    fail("{}: preconditioner_fill = {} needs flow_preconditioner and transfer_preconditioner = \"ilu\" (the multigrid "
+         "smooths without fill)",
          hs.where("preconditioner_fill"), h.dynamics.preconditioner_fill);
-  h.transfer.multigrid = h.dynamics.multigrid;
   h.eig.krylov_dim = hs.get_int("eigen_krylov_dim", 30, 4, 500);
   h.eig.n_wanted = hs.get_int("eigen_wanted", 4, 1, 50);
   h.tol = hs.get_double("tolerance", 1e-10, 1e-14, 1e-2);

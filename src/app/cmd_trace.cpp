@@ -26,6 +26,7 @@
 #include "aerohopf/core/input_file.hpp"
 #include "aerohopf/core/resources.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 #include "aerohopf/stability/hopf_continuation.hpp"
 #include "hopf_case.hpp"
 #include "trace_checkpoint.hpp"
@@ -443,6 +444,15 @@ double next_step(const TraceCase& t, double step, const nlohmann::json& row) {
   return std::clamp(step * grow, t.min_step, t.max_step);
 }
 
+/// How far the trace is in Mach, and the time left at the rate so far.
+void trace_progress(const TraceCase& t, double mach, std::size_t points, double elapsed_s) {
+  const double frac = std::clamp((mach - t.mach_start) / (t.mach_end - t.mach_start), 0.0, 1.0);
+  const std::string left = time_left(elapsed_s, frac, 1.0);
+  spdlog::info("trace: {} point{} to M {:.4f}, {:.0f} % of M {:.4f} to {:.4f}, {:.1f} s{}{}", points,
+               points == 1 ? "" : "s", mach, 100.0 * frac, t.mach_start, t.mach_end, elapsed_s, left.empty() ? "" : "; ",
+               left);
+}
+
 /// Natural-parameter steps in Mach (the paper's method); returns why the trace stopped.
 std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts,
                           const std::string& out, bool resume, const nlohmann::json& identity, const Stopwatch& clock,
@@ -529,6 +539,7 @@ std::string trace_natural(const HopfModel& model, const TraceCase& t, const flow
       continue;
     }
     accept(model, mach, h, p, step, point_clock.seconds(), next, rows);
+    trace_progress(t, mach, rows.size(), clock.seconds());
     next.step = next_step(t, step, rows.back());
     s = std::move(next);
     checkpoint(out, identity, s, rows);
@@ -724,6 +735,7 @@ std::string trace_arclength(const HopfModel& model, const TraceCase& t, const fl
                  "{} GMRES, {:.1f} s",
                  rows.size(), pt.lambda, r["fsi"].get<double>(), r["freq_ratio"].get<double>(), pt.ds,
                  pt.fold ? " (fold in Mach)" : "", pt.newton_steps, pt.linear_iterations, pt.wall_s);
+    if (first_clock) trace_progress(t, pt.lambda, rows.size(), first_clock->seconds());
     last.push_back(pt);
     if (last.size() > 2) last.erase(last.begin());
     checkpoint(out, identity, rows,

@@ -148,7 +148,9 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
   if (keep_a1)
     A1 = BlockMatrix(jacobian_pattern(sys, 1));
   else
-    P = linalg::BlockSparseMatrix<kNumVars, T>(linalg::ilu_fill_pattern(jacobian_pattern(sys, 1), opts.preconditioner_fill));
+    // (The multigrid's D-ILU smoothers work on the Jacobian's own pattern: no fill.)
+    P = linalg::BlockSparseMatrix<kNumVars, T>(
+        linalg::ilu_fill_pattern(jacobian_pattern(sys, 1), opts.multigrid.on ? 0 : opts.preconditioner_fill));
   std::unique_ptr<BlockMatrix> J2;
   if (opts.op == NewtonOperator::Exact) J2 = std::make_unique<BlockMatrix>(jacobian_pattern(sys, 2));
   linalg::BlockIlu0<kNumVars, T> ilu;

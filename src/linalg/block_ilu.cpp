@@ -189,6 +189,8 @@ template <int B>
 template <class U>
 void ShiftedBlockDilu<B>::factor(const BlockSparseMatrix<B, U>& a, std::complex<double> sigma) {
   copy_pattern(a);
+  view_ = nullptr;
+  typename Matrix::BlockStorage().swap(pivot_re_);
   blocks_.resize(a.nnz_blocks());
   for (int idx = 0; idx < a.nnz_blocks(); ++idx) blocks_[idx] = a.block_at(idx).template cast<float>();
   factor_in_storage(sigma);
@@ -197,7 +199,18 @@ void ShiftedBlockDilu<B>::factor(const BlockSparseMatrix<B, U>& a, std::complex<
 template <int B>
 void ShiftedBlockDilu<B>::factor(Matrix&& a, std::complex<double> sigma) {
   copy_pattern(a);
+  view_ = nullptr;
+  typename Matrix::BlockStorage().swap(pivot_re_);
   blocks_ = a.take_storage();
+  factor_in_storage(sigma);
+}
+
+template <int B>
+void ShiftedBlockDilu<B>::factor_viewing(const Matrix& a, std::complex<double> sigma) {
+  copy_pattern(a);
+  typename Matrix::BlockStorage().swap(blocks_);
+  view_ = &a;
+  pivot_re_.resize(a.block_rows());
   factor_in_storage(sigma);
 }
 
@@ -208,6 +221,7 @@ void ShiftedBlockDilu<B>::factor_in_storage(std::complex<double> sigma) {
   const auto fail_clear = [&] {  // a failed factor leaves the object unfactored
     diag_.clear();
     typename Matrix::BlockStorage().swap(blocks_);
+    view_ = nullptr;
   };
   // Where row k holds column i (k < i): A_ki, for the pivot update of row i.
   const auto find = [&](int k, int i) {
@@ -217,18 +231,22 @@ void ShiftedBlockDilu<B>::factor_in_storage(std::complex<double> sigma) {
     fail("ShiftedBlockDilu: the pattern is not structurally symmetric (block ({}, {}) is stored, ({}, {}) is not)", i,
          k, k, i);
   };
+  // A real sigma leaves the pivots real: no imaginary parts are stored.
+  const bool real = sigma.imag() == 0.0;
   const auto pivot = [&](int k) {
-    return CBlock(blocks_[diag_[k]].template cast<std::complex<double>>() +
-                  std::complex<double>(0.0, 1.0) * pivot_im_[k].template cast<std::complex<double>>());
+    CBlock p = pivot_re(k).template cast<std::complex<double>>();
+    if (!real) p += std::complex<double>(0.0, 1.0) * pivot_im_[k].template cast<std::complex<double>>();
+    return p;
   };
-  pivot_im_.resize(n);
+  if (real) typename Matrix::BlockStorage().swap(pivot_im_);
+  else pivot_im_.resize(n);
   for (int i = 0; i < n; ++i) {
-    CBlock d = blocks_[diag_[i]].template cast<std::complex<double>>();
+    CBlock d = block(diag_[i]).template cast<std::complex<double>>();
     d.diagonal().array() -= sigma;
     for (int idx = row_ptr_[i]; idx < diag_[i]; ++idx) {
       const int k = col_idx_[idx];
-      d.noalias() -= blocks_[idx].template cast<std::complex<double>>() * pivot(k) *
-                     blocks_[find(k, i)].template cast<std::complex<double>>();
+      d.noalias() -= block(idx).template cast<std::complex<double>>() * pivot(k) *
+                     block(find(k, i)).template cast<std::complex<double>>();
     }
     if (!all_finite(d)) {
       fail_clear();
@@ -240,8 +258,28 @@ void ShiftedBlockDilu<B>::factor_in_storage(std::complex<double> sigma) {
       throw SingularPivot(
           fmt::format("ShiftedBlockDilu: pivot block of block row {} is singular (max |entry| {:.3e})", i, scale), i);
     }
-    blocks_[diag_[i]] = d.real().template cast<float>();
-    pivot_im_[i] = d.imag().template cast<float>();
+    (view_ ? pivot_re_[i] : blocks_[diag_[i]]) = d.real().template cast<float>();
+    if (!real) pivot_im_[i] = d.imag().template cast<float>();
+  }
+}
+
+template <int B>
+void ShiftedBlockDilu<B>::solve_real(const double* r, double* z) const {
+  using Vec = Eigen::Matrix<double, B, 1>;
+  const int n = block_rows();
+  // Forward: y_i = D_i^{-1} (r_i - sum_{k<i} A_ik y_k); backward: z_i = y_i - D_i^{-1} sum_{j>i} A_ij z_j.
+  for (int i = 0; i < n; ++i) {
+    Vec t = Eigen::Map<const Vec>(r + B * i);
+    for (int idx = row_ptr_[i]; idx < diag_[i]; ++idx)
+      t.noalias() -= block(idx).template cast<double>() * Eigen::Map<const Vec>(z + B * col_idx_[idx]);
+    Eigen::Map<Vec>(z + B * i) = pivot_re(i).template cast<double>() * t;
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    if (diag_[i] + 1 == row_ptr_[i + 1]) continue;
+    Vec s = Vec::Zero();
+    for (int idx = diag_[i] + 1; idx < row_ptr_[i + 1]; ++idx)
+      s.noalias() += block(idx).template cast<double>() * Eigen::Map<const Vec>(z + B * col_idx_[idx]);
+    Eigen::Map<Vec>(z + B * i) -= pivot_re(i).template cast<double>() * s;
   }
 }
 
@@ -252,7 +290,8 @@ void ShiftedBlockDilu<B>::solve(const double* r_re, const double* r_im, double* 
   const int n = block_rows();
   // (out_r + i out_i) = D_i^{-1} (tr + i ti), D_i^{-1} = P + i Q.
   const auto apply_pivot = [&](int i, const Vec& tr, const Vec& ti, Vec& out_r, Vec& out_i) {
-    const Mat P = blocks_[diag_[i]].template cast<double>(), Q = pivot_im_[i].template cast<double>();
+    const Mat P = pivot_re(i).template cast<double>();
+    const Mat Q = pivot_im_.empty() ? Mat::Zero() : Mat(pivot_im_[i].template cast<double>());
     out_r.noalias() = P * tr - Q * ti;
     out_i.noalias() = P * ti + Q * tr;
   };
@@ -261,7 +300,7 @@ void ShiftedBlockDilu<B>::solve(const double* r_re, const double* r_im, double* 
     Vec tr = Eigen::Map<const Vec>(r_re + B * i);
     Vec ti = r_im ? Vec(Eigen::Map<const Vec>(r_im + B * i)) : Vec::Zero();
     for (int idx = row_ptr_[i]; idx < diag_[i]; ++idx) {
-      const Mat a = blocks_[idx].template cast<double>();  // cast once, used twice
+      const Mat a = block(idx).template cast<double>();  // cast once, used twice
       tr.noalias() -= a * Eigen::Map<const Vec>(z_re + B * col_idx_[idx]);
       ti.noalias() -= a * Eigen::Map<const Vec>(z_im + B * col_idx_[idx]);
     }
@@ -275,7 +314,7 @@ void ShiftedBlockDilu<B>::solve(const double* r_re, const double* r_im, double* 
     if (diag_[i] + 1 == row_ptr_[i + 1]) continue;
     Vec sr = Vec::Zero(), si = Vec::Zero();
     for (int idx = diag_[i] + 1; idx < row_ptr_[i + 1]; ++idx) {
-      const Mat a = blocks_[idx].template cast<double>();  // cast once, used twice
+      const Mat a = block(idx).template cast<double>();  // cast once, used twice
       sr.noalias() += a * Eigen::Map<const Vec>(z_re + B * col_idx_[idx]);
       si.noalias() += a * Eigen::Map<const Vec>(z_im + B * col_idx_[idx]);
     }
@@ -286,7 +325,9 @@ void ShiftedBlockDilu<B>::solve(const double* r_re, const double* r_im, double* 
   }
 }
 
+template class ShiftedBlockDilu<2>;
 template class ShiftedBlockDilu<5>;
+template bool invert_block<2, std::complex<double>>(Eigen::Matrix<std::complex<double>, 2, 2, Eigen::RowMajor>&);
 template void ShiftedBlockDilu<5>::factor(const BlockSparseMatrix<5, double>&, std::complex<double>);
 template void ShiftedBlockDilu<5>::factor(const BlockSparseMatrix<5, float>&, std::complex<double>);
 template bool invert_block<5, std::complex<double>>(Eigen::Matrix<std::complex<double>, 5, 5, Eigen::RowMajor>&);

@@ -53,7 +53,7 @@ BlockSparseMatrix<B, float> galerkin_product(const BlockSparseMatrix<B, float>& 
 template <int B>
 struct AggregationMultigrid<B>::Level {
   Matrix own;                      // the coarse operator (levels past the fine one)
-  BlockIlu0<B, float> ilu;         // smoother, or the coarsest solve when not direct
+  ShiftedBlockDilu<B> ilu;         // smoother (D-ILU viewing the level's matrix), or the coarsest solve when not direct
   SparseLu direct;                 // the coarsest solve, when small enough
   bool is_direct = false;
   mutable std::vector<double> r, z, d;  // this level's right-hand side, solution, defect
@@ -103,12 +103,8 @@ void AggregationMultigrid<B>::factor(const Matrix& fine) {
     lv->z.resize(n);
     lv->d.resize(n);
     lv->is_direct = l == nl - 1 && l > 0 && a.rows() <= opts_.direct_rows;
-    if (lv->is_direct) {
-      lv->ilu.release();
-      lv->direct.factor(a.to_sparse());
-    } else {
-      lv->ilu.factor(a);
-    }
+    if (lv->is_direct) lv->direct.factor(a.to_sparse());
+    else lv->ilu.factor_viewing(a, 0.0);
   }
   failed_level_ = -1;
 }
@@ -122,7 +118,7 @@ void AggregationMultigrid<B>::cycle(int l, const double* r, double* z) const {
     lv.direct.solve(r, z);
     return;
   }
-  lv.ilu.solve(r, z);
+  lv.ilu.solve_real(r, z);
   if (l + 1 == levels()) return;
   const Aggregation& agg = aggregations_[static_cast<std::size_t>(l)];
   Level& next = *levels_[static_cast<std::size_t>(l + 1)];
@@ -130,7 +126,7 @@ void AggregationMultigrid<B>::cycle(int l, const double* r, double* z) const {
   const auto smooth = [&] {
     a.multiply(z, lv.d.data());
     for (std::size_t i = 0; i < n; ++i) lv.d[i] = r[i] - lv.d[i];
-    lv.ilu.solve(lv.d.data(), lv.d.data());
+    lv.ilu.solve_real(lv.d.data(), lv.d.data());
     for (std::size_t i = 0; i < n; ++i) z[i] += lv.d[i];
   };
   for (int s = 1; s < opts_.smoothing; ++s) smooth();
@@ -177,13 +173,10 @@ std::size_t AggregationMultigrid<B>::bytes() const {
     total += static_cast<std::size_t>(lv->own.nnz_blocks()) * sizeof(typename Matrix::Block);
     total += (lv->r.size() + lv->z.size() + lv->d.size()) * sizeof(double);
   }
-  // The ILU factors hold one block per stored block of their level's matrix.
+  // The D-ILU smoothers hold one (real) pivot block per row.
   for (int l = 0; l < levels(); ++l) {
     const auto& lv = levels_[static_cast<std::size_t>(l)];
-    if (lv && !lv->is_direct) {
-      const Matrix& a = l == 0 ? *fine_ : lv->own;
-      total += static_cast<std::size_t>(a.nnz_blocks()) * sizeof(typename Matrix::Block);
-    }
+    if (lv && !lv->is_direct) total += static_cast<std::size_t>(level_rows(l)) * sizeof(typename Matrix::Block);
   }
   return total;
 }
@@ -267,7 +260,7 @@ void ShiftedMultigrid<B>::factor(std::complex<double> sigma) {
                      a.rows(), sigma.real(), sigma.imag());
     } else {
       lv.direct.reset();
-      lv.dilu.factor(a, sigma);
+      lv.dilu.factor_viewing(a, sigma);
     }
   }
   failed_level_ = -1;

@@ -11,31 +11,39 @@ TEST(CliHopfAgard, TinyGridHopfPointMatchesTheReducedStructuralEigenproblem) {
   aerohopf::testing::check_agard_hopf("tiny", 0.25, 0.25);
 }
 
-TEST(CliHopfAgard, TinyGridHopfPointIsTheSameWithTheFilledIluPreconditioner) {
-  // hopf.preconditioner_fill = 1: complex block ILU(1) instead of D-ILU in the Hopf Newton steps
-  // and the p-k table. A preconditioner moves the iterations, never the point.
+TEST(CliHopfAgard, TinyGridHopfPointIsTheSameWithEachFlowPreconditioner) {
+  // The flow block of the Hopf Newton steps' and the p-k table's preconditioner: the multigrid
+  // cycle in both, block D-ILU alone in both, and complex block ILU(1) alone in both. A
+  // preconditioner moves the iterations, never the point; ILU(1) and the multigrid both need
+  // fewer table iterations than D-ILU.
+  const char* settings[3] = {
+      " --set hopf.flow_preconditioner=\"multigrid\" --set hopf.transfer_preconditioner=\"multigrid\"",
+      " --set hopf.flow_preconditioner=\"ilu\" --set hopf.transfer_preconditioner=\"ilu\"",
+      " --set hopf.flow_preconditioner=\"ilu\" --set hopf.transfer_preconditioner=\"ilu\" --set hopf.preconditioner_fill=1"};
+  const char* names[3] = {"multigrid", "D-ILU", "ILU(1)"};
   std::string out;
-  nlohmann::json j[2];
-  for (int fill = 0; fill < 2; ++fill) {
-    const std::string dir = aerohopf::testing::scratch_dir("cli_hopf_agard_tiny_fill" + std::to_string(fill));
+  nlohmann::json j[3];
+  for (int c = 0; c < 3; ++c) {
+    const std::string dir = aerohopf::testing::scratch_dir("cli_hopf_agard_tiny_pc" + std::to_string(c));
     ASSERT_EQ(aerohopf::testing::run_cli("hopf " + aerohopf::testing::source_path("examples/agard445/agard445.toml") +
-                                             " --out " + dir + " --set grid.preset=tiny --set hopf.preconditioner_fill=" +
-                                             std::to_string(fill),
+                                             " --out " + dir + " --set grid.preset=tiny" + settings[c],
                                          &out),
               0)
         << out;
-    j[fill] = nlohmann::json::parse(std::ifstream(dir + "/hopf.json"));
-    ASSERT_TRUE(j[fill]["converged"].get<bool>());
+    j[c] = nlohmann::json::parse(std::ifstream(dir + "/hopf.json"));
+    ASSERT_TRUE(j[c]["converged"].get<bool>());
   }
   const auto hopf_gmres = [](const nlohmann::json& h) {
     long n = 0;
     for (const auto& l : h["linear_iterations"]) n += l.get<long>();
     return n;
   };
-  std::printf("[ AGARD  ] tiny: p-k table %ld / %ld GMRES iterations, Hopf %ld / %ld (D-ILU / ILU(1))\n",
-              j[0]["start"]["gmres_iterations"].get<long>(), j[1]["start"]["gmres_iterations"].get<long>(),
-              hopf_gmres(j[0]), hopf_gmres(j[1]));
-  for (const char* key : {"mu", "omega"})
-    EXPECT_NEAR(j[1][key].get<double>(), j[0][key].get<double>(), 1e-8 * j[0][key].get<double>()) << key;
-  EXPECT_LT(j[1]["start"]["gmres_iterations"].get<long>(), j[0]["start"]["gmres_iterations"].get<long>());
+  for (int c = 0; c < 3; ++c)
+    std::printf("[ AGARD  ] tiny, %s: p-k table %ld GMRES iterations, Hopf %ld\n", names[c],
+                j[c]["start"]["gmres_iterations"].get<long>(), hopf_gmres(j[c]));
+  for (int c = 1; c < 3; ++c)
+    for (const char* key : {"mu", "omega"})
+      EXPECT_NEAR(j[c][key].get<double>(), j[0][key].get<double>(), 1e-8 * j[0][key].get<double>()) << names[c] << " " << key;
+  EXPECT_LT(j[2]["start"]["gmres_iterations"].get<long>(), j[1]["start"]["gmres_iterations"].get<long>());
+  EXPECT_LT(j[0]["start"]["gmres_iterations"].get<long>(), j[1]["start"]["gmres_iterations"].get<long>());
 }

@@ -154,7 +154,7 @@ struct Restart {
 };
 
 Restart restart_at_new_mach(EulerSystem& sys, std::vector<double> w, bool shifted, double target,
-                            int preconditioner_interval = 1, int fill = 0) {
+                            int preconditioner_interval = 1, int fill = 0, bool multigrid = true) {
   const Cons<double> old_inf = sys.free_stream();
   FlowOptions o = sys.options();
   o.mach = 0.56;
@@ -172,6 +172,7 @@ Restart restart_at_new_mach(EulerSystem& sys, std::vector<double> w, bool shifte
   so.max_steps = 40;
   so.preconditioner_interval = preconditioner_interval;
   so.preconditioner_fill = fill;
+  so.multigrid.on = multigrid;
   Restart r;
   r.res = solve_steady(sys, w, so, {});
   r.first_drop = r.res.history.empty() ? 1.0 : r.res.history.front().linear_drop;
@@ -189,14 +190,21 @@ TEST(SteadyVerification, ARestartAtANewMachNumberConvergesOnceShiftedToItsFreeSt
   Solved s = solve(grid::make_agard_wing(grid::agard_preset("tiny")), o);
   ASSERT_TRUE(s.res.converged) << s.res.message;
   // The converged flow restarted at M 0.56. Unshifted, the old free stream's uniform offset is
-  // all but in the second-order operator's null space: GMRES makes no progress, and the solve
-  // stops as stalled after stall_steps (3) such steps, not at max_steps (40). Shifted, it
-  // converges as Newton does, two orders a step (the GMRES tolerance).
-  const Restart plain = restart_at_new_mach(*s.sys, s.w, false, s.res.residual);
+  // all but in the second-order operator's null space: with block ILU alone GMRES makes no
+  // progress, and the solve stops as stalled after stall_steps (3) such steps, not at max_steps
+  // (40). With the multigrid, whose coarse levels carry part of that smooth offset, it takes
+  // more than twice the shifted restart's steps whether it ends converged or stalled (21 steps
+  // converged with ILU(0) smoothing, 30 stalled with D-ILU smoothing). Shifted, it converges as
+  // Newton does, two orders a step (the GMRES tolerance).
+  const Restart plain = restart_at_new_mach(*s.sys, s.w, false, s.res.residual, 1, 0, false);
+  const Restart plain_mg = restart_at_new_mach(*s.sys, s.w, false, s.res.residual);
   const Restart shifted = restart_at_new_mach(*s.sys, s.w, true, s.res.residual);
-  std::printf("unshifted: first GMRES drop %.3f, %d steps, %s\nshifted: first GMRES drop %.3g, %d steps, %s\n",
+  std::printf("unshifted, ILU: first GMRES drop %.3f, %d steps, %s\nunshifted, multigrid: first GMRES drop %.3f, %d steps, "
+              "%s\nshifted: first GMRES drop %.3g, %d steps, %s\n",
               plain.first_drop, plain.res.steps, plain.res.converged ? "converged" : plain.res.message.c_str(),
+              plain_mg.first_drop, plain_mg.res.steps, plain_mg.res.converged ? "converged" : plain_mg.res.message.c_str(),
               shifted.first_drop, shifted.res.steps, shifted.res.converged ? "converged" : shifted.res.message.c_str());
+  EXPECT_GT(plain_mg.res.steps, 2 * shifted.res.steps);
   EXPECT_GT(plain.first_drop, 0.9);
   EXPECT_FALSE(plain.res.converged);
   EXPECT_NE(plain.res.message.find("stalled"), std::string::npos) << plain.res.message;
@@ -243,9 +251,10 @@ TEST(SteadyVerification, TheIluOneFillPreconditionerConvergesToTheSameFlowInFewe
   o.mach = 0.50;
   Solved s = solve(grid::make_agard_wing(grid::agard_preset("tiny")), o);
   ASSERT_TRUE(s.res.converged) << s.res.message;
-  const Restart ilu0 = restart_at_new_mach(*s.sys, s.w, true, s.res.residual, 1, 0);
-  const Restart ilu1 = restart_at_new_mach(*s.sys, s.w, true, s.res.residual, 1, 1);
-  const Restart kept = restart_at_new_mach(*s.sys, s.w, true, s.res.residual, 3, 1);
+  // (Block ILU alone: with the multigrid cycle around it the fill hardly matters, 50 against 49.)
+  const Restart ilu0 = restart_at_new_mach(*s.sys, s.w, true, s.res.residual, 1, 0, false);
+  const Restart ilu1 = restart_at_new_mach(*s.sys, s.w, true, s.res.residual, 1, 1, false);
+  const Restart kept = restart_at_new_mach(*s.sys, s.w, true, s.res.residual, 3, 1, false);
   for (const Restart* r : {&ilu0, &ilu1, &kept}) ASSERT_TRUE(r->res.converged) << r->res.message;
   double diff = 0.0, scale = 0.0;
   for (std::size_t i = 0; i < ilu0.w.size(); ++i) {

@@ -39,7 +39,7 @@ struct AgardWingParams {
 };
 
 /// Named presets: "tiny" (< 5,000 cells), "coarse" (~27,000 points, ~1,100 wall points),
-/// "medium" (~190,000 points, ~4,500 wall points), "fine" (~1,440,000 points, ~17,800 wall
+/// "medium" (~190,000 points, ~4,500 wall points), "fine" (~1,440,000 points, ~17,600 wall
 /// points: the paper's fine grid). Throws aerohopf::Error for other names.
 AgardWingParams agard_preset(const std::string& name);
 

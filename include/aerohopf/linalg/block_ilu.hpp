@@ -129,6 +129,12 @@ class ShiftedBlockDilu {
   void factor(const BlockSparseMatrix<B, U>& a, std::complex<double> sigma);
   /// The same in a's own storage, which a gives up: no copy of the matrix exists at any time.
   void factor(Matrix&& a, std::complex<double> sigma);
+  /// The same viewing a (which must stay alive and unchanged while this object is used): only
+  /// the pivots are stored (2 blocks per row, 1 for a real sigma), for a caller that keeps A
+  /// anyway (a multigrid cycle's defects).
+  void factor_viewing(const Matrix& a, std::complex<double> sigma);
+  /// z = M^{-1} r for a real sigma on real vectors (one part of the work of solve()); z may be r.
+  void solve_real(const double* r, double* z) const;
   /// z = M^{-1} r on split complex vectors (r_im null: zero) of length B * block_rows(); z may
   /// be r. Allocation-free.
   void solve(const double* r_re, const double* r_im, double* z_re, double* z_im) const;
@@ -142,8 +148,13 @@ class ShiftedBlockDilu {
   std::vector<int> row_ptr_, col_idx_, diag_;  // A's pattern; diag_[i]: row i's diagonal slot
   typename Matrix::BlockStorage blocks_;       // A's off-diagonal blocks; Re D_i^{-1} in the diagonal slots
   typename Matrix::BlockStorage pivot_im_;     // Im D_i^{-1}
+  const Matrix* view_ = nullptr;               // factor_viewing: A's blocks are read here ...
+  typename Matrix::BlockStorage pivot_re_;     // ... and Re D_i^{-1} kept here
+  const Block& block(int idx) const { return view_ ? view_->block_at(idx) : blocks_[idx]; }
+  const Block& pivot_re(int i) const { return view_ ? pivot_re_[i] : blocks_[diag_[i]]; }
 };
 
+extern template class ShiftedBlockDilu<2>;
 extern template class ShiftedBlockDilu<5>;
 extern template void ShiftedBlockDilu<5>::factor(const BlockSparseMatrix<5, double>&, std::complex<double>);
 extern template void ShiftedBlockDilu<5>::factor(const BlockSparseMatrix<5, float>&, std::complex<double>);

@@ -5,7 +5,9 @@
 // weighted restriction R (each aggregate averages its rows, weighted by cell volume, so the
 // coarse equations of a finite-volume Jacobian are its flux balances over the agglomerated
 // cells: the fluxes between cells of one aggregate cancel). Each level is smoothed by block
-// ILU(0) (float factors); the coarsest level is solved directly (KLU) when it is small.
+// D-ILU (ShiftedBlockDilu viewing the level's matrix: two pivot blocks per row; ILU(0) on the
+// face-neighbour stencil of a structured grid); the coarsest level is solved directly (KLU)
+// when it is small. The smoothers need a structurally symmetric pattern.
 //
 // Block ILU alone removes errors that vary from cell to cell but hardly touches smooth ones,
 // so its Krylov iteration counts grow with the grid; the coarse levels carry those smooth
@@ -39,7 +41,7 @@ template <int B>
 BlockSparseMatrix<B, float> galerkin_product(const BlockSparseMatrix<B, float>& a, const Aggregation& agg);
 
 struct MultigridOptions {
-  int smoothing = 1;            ///< ILU(0) smoothing steps before and after each coarse correction
+  int smoothing = 1;            ///< D-ILU smoothing steps before and after each coarse correction
   int direct_rows = 20000;      ///< the coarsest level is factored by KLU up to this many scalar rows
   double correction_scale = 1.0;  ///< the coarse correction P A_c^{-1} R d is added times this
   int cycle_index = 1;          ///< coarse corrections per level: 1 V-cycle, 2 W-cycle
