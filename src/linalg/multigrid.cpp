@@ -50,6 +50,32 @@ BlockSparseMatrix<B, float> galerkin_product(const BlockSparseMatrix<B, float>& 
   return ac;
 }
 
+namespace {
+
+/// coarse = R fine: each aggregate's weighted average of its rows (B values per row).
+template <int B>
+void restrict_rows(const Aggregation& agg, const double* fine, std::vector<double>& coarse) {
+  std::fill(coarse.begin(), coarse.end(), 0.0);
+  for (std::size_t i = 0; i < agg.coarse.size(); ++i) {
+    const double w = agg.weight[i];
+    double* c = coarse.data() + static_cast<std::size_t>(B) * static_cast<std::size_t>(agg.coarse[i]);
+    const double* f = fine + static_cast<std::size_t>(B) * i;
+    for (int v = 0; v < B; ++v) c[v] += w * f[v];
+  }
+}
+
+/// fine += scale P coarse: each aggregate's value added to its rows.
+template <int B>
+void prolong_add(const Aggregation& agg, double scale, const std::vector<double>& coarse, double* fine) {
+  for (std::size_t i = 0; i < agg.coarse.size(); ++i) {
+    const double* c = coarse.data() + static_cast<std::size_t>(B) * static_cast<std::size_t>(agg.coarse[i]);
+    double* f = fine + static_cast<std::size_t>(B) * i;
+    for (int v = 0; v < B; ++v) f[v] += scale * c[v];
+  }
+}
+
+}  // namespace
+
 template <int B>
 struct AggregationMultigrid<B>::Level {
   Matrix own;                      // the coarse operator (levels past the fine one)
@@ -131,25 +157,12 @@ void AggregationMultigrid<B>::cycle(int l, const double* r, double* z) const {
   };
   for (int s = 1; s < opts_.smoothing; ++s) smooth();
   // Coarse corrections: z += P A_c^{-1} R (r - A z), cycle_index times (V- or W-cycle).
-  const int rows = a.block_rows();
   for (int g = 0; g < opts_.cycle_index; ++g) {
     a.multiply(z, lv.d.data());
-    std::fill(next.r.begin(), next.r.end(), 0.0);
-    for (int i = 0; i < rows; ++i) {
-      const double w = agg.weight[static_cast<std::size_t>(i)];
-      double* rc = next.r.data() + static_cast<std::size_t>(B) * static_cast<std::size_t>(agg.coarse[i]);
-      for (int v = 0; v < B; ++v) {
-        const std::size_t k = static_cast<std::size_t>(B) * static_cast<std::size_t>(i) + static_cast<std::size_t>(v);
-        rc[v] += w * (r[k] - lv.d[k]);
-      }
-    }
+    for (std::size_t i = 0; i < n; ++i) lv.d[i] = r[i] - lv.d[i];
+    restrict_rows<B>(agg, lv.d.data(), next.r);
     cycle(l + 1, next.r.data(), next.z.data());
-    for (int i = 0; i < rows; ++i) {
-      const double* zc = next.z.data() + static_cast<std::size_t>(B) * static_cast<std::size_t>(agg.coarse[i]);
-      for (int v = 0; v < B; ++v)
-        z[static_cast<std::size_t>(B) * static_cast<std::size_t>(i) + static_cast<std::size_t>(v)] +=
-            opts_.correction_scale * zc[v];
-    }
+    prolong_add<B>(agg, opts_.correction_scale, next.z, z);
   }
   for (int s = 0; s < opts_.smoothing; ++s) smooth();
 }
@@ -329,29 +342,13 @@ void ShiftedMultigrid<B>::cycle(int l, const double* r_re, const double* r_im, d
   auto& cr_im = work.r_im[static_cast<std::size_t>(l + 1)];
   auto& cz_re = work.z_re[static_cast<std::size_t>(l + 1)];
   auto& cz_im = work.z_im[static_cast<std::size_t>(l + 1)];
-  const int rows = a.block_rows();
   for (int g = 0; g < opts_.cycle_index; ++g) {
     defect();
-    std::fill(cr_re.begin(), cr_re.end(), 0.0);
-    std::fill(cr_im.begin(), cr_im.end(), 0.0);
-    for (int i = 0; i < rows; ++i) {
-      const double w = agg.weight[static_cast<std::size_t>(i)];
-      const std::size_t c = static_cast<std::size_t>(B) * static_cast<std::size_t>(agg.coarse[i]);
-      const std::size_t f = static_cast<std::size_t>(B) * static_cast<std::size_t>(i);
-      for (int v = 0; v < B; ++v) {
-        cr_re[c + v] += w * d_re[f + v];
-        cr_im[c + v] += w * d_im[f + v];
-      }
-    }
+    restrict_rows<B>(agg, d_re, cr_re);
+    restrict_rows<B>(agg, d_im, cr_im);
     cycle(l + 1, cr_re.data(), cr_im.data(), cz_re.data(), cz_im.data(), work);
-    for (int i = 0; i < rows; ++i) {
-      const std::size_t c = static_cast<std::size_t>(B) * static_cast<std::size_t>(agg.coarse[i]);
-      const std::size_t f = static_cast<std::size_t>(B) * static_cast<std::size_t>(i);
-      for (int v = 0; v < B; ++v) {
-        z_re[f + v] += opts_.correction_scale * cz_re[c + v];
-        z_im[f + v] += opts_.correction_scale * cz_im[c + v];
-      }
-    }
+    prolong_add<B>(agg, opts_.correction_scale, cz_re, z_re);
+    prolong_add<B>(agg, opts_.correction_scale, cz_im, z_im);
   }
   for (int s = 0; s < opts_.smoothing; ++s) smooth();
 }
