@@ -83,18 +83,24 @@ HopfCase read_hopf_case(const CaseFile& cf) {
   h.transfer.stored_operator = h.dynamics.float_newton_matrix;  // "dual": the p-k table without it too
   h.dynamics.preconditioner_fill = hs.get_int("preconditioner_fill", h.dynamics.preconditioner_fill, 0, 3);
   h.transfer.preconditioner_fill = h.dynamics.preconditioner_fill;
-  // The Hopf Newton steps' (and the transients') flow block, and the p-k table's. The multigrid
-  // cycle pays in the table (AGARD medium: the start in 456 s against 1,090 s with D-ILU) but not
-  // in the Hopf steps (medium: 125 s against 72 s; docs/performance.md).
-  h.dynamics.multigrid = flow::read_multigrid_settings(hs, "flow_preconditioner", h.dynamics.multigrid);
+  // The Hopf Newton steps' (and the transients') flow block, and the p-k table's: the multigrid
+  // cycle by default for the table, and for the Newton steps from kAutoMinCells cells on
+  // (docs/performance.md). preconditioner_fill > 0 asks for block ILU(k) instead.
+  flow::MultigridSettings automatic = flow::MultigridSettings::shifted();
+  automatic.min_cells = flow::MultigridSettings::kAutoMinCells;
+  h.dynamics.multigrid = flow::read_multigrid_settings(hs, "flow_preconditioner", automatic);
   h.transfer.multigrid = flow::read_multigrid_settings(hs, "transfer_preconditioner", h.transfer.multigrid);
-  if ((h.dynamics.multigrid.on || h.transfer.multigrid.on) && h.dynamics.preconditioner_fill > 0)
-    fail("{}: preconditioner_fill = {} needs flow_preconditioner and transfer_preconditioner = \"ilu\" (the multigrid "
-         "smooths without fill)",
+  if (h.dynamics.multigrid.on && h.dynamics.multigrid.min_cells == 0 && h.dynamics.preconditioner_fill > 0)
+    fail("{}: preconditioner_fill = {} needs flow_preconditioner = \"ilu\" or \"auto\" (the multigrid smooths without fill)",
+         hs.where("preconditioner_fill"), h.dynamics.preconditioner_fill);
+  if (h.dynamics.multigrid.on && h.dynamics.preconditioner_fill > 0) h.dynamics.multigrid.on = false;
+  if (h.transfer.multigrid.on && h.dynamics.preconditioner_fill > 0)
+    fail("{}: preconditioner_fill = {} needs transfer_preconditioner = \"ilu\" (the multigrid smooths without fill)",
          hs.where("preconditioner_fill"), h.dynamics.preconditioner_fill);
   h.eig.krylov_dim = hs.get_int("eigen_krylov_dim", 30, 4, 500);
   h.eig.n_wanted = hs.get_int("eigen_wanted", 4, 1, 50);
   h.tol = hs.get_double("tolerance", 1e-10, 1e-14, 1e-2);
+  h.newton_forcing = hs.get_double("newton_forcing", h.newton_forcing, 0.0, 0.5);
   const std::string form = hs.get_choice("form", "auto", {"auto", "reduced", "full"});
   // At incidence the wing carries lift, so the rigid steady flow is no equilibrium of the coupled
   // system: the structure deflects by an amount that grows with mu.
@@ -339,6 +345,19 @@ std::vector<double> steady_equilibrium(const coupling::AeroelasticSystem& sys, s
   return sys.rest_state(&wf);
 }
 
+stability::HopfOptions point_options(const HopfCase& hc, stability::HopfOptions ho) {
+  // From the p-k start the Newton iteration is in its quadratic regime from the first step: a
+  // constant 1e-4 reaches the tolerance in one or two steps, where the Eisenstat-Walker term's
+  // loose first step (eta near 1/2) only halves the residual, and on AGARD medium stalls below
+  // step_tol and costs a second preconditioner setup. (Not for the continuation's correctors,
+  // whose predicted points are farther off: the Isogai fold trace then fails.)
+  if (hc.newton_forcing > 0.0) {
+    ho.newton.forcing = stability::NewtonOptions::Forcing::Constant;
+    ho.newton.eta = hc.newton_forcing;
+  }
+  return ho;
+}
+
 stability::HopfOptions hopf_options(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,
                                     const std::vector<double>& w0, const std::vector<double>& p, std::size_t k) {
   stability::HopfOptions ho;
@@ -354,13 +373,14 @@ stability::HopfOptions hopf_options(const HopfCase& hc, const coupling::Aeroelas
   for (double v : r0) worst = std::max(worst, std::abs(v));
   ho.equilibrium_tol = std::max(ho.equilibrium_tol, 2.0 * worst);
   // One line per Newton step: the residual against the tolerance, and the steps still needed
-  // estimated from the last contraction (linear; Newton's quadratic convergence needs fewer).
+  // estimated from the last contraction (linear; Newton's quadratic convergence needs fewer),
+  // and no estimate at all while the residual falls by less than half a step.
   auto clock = std::make_shared<Stopwatch>();
   auto previous = std::make_shared<double>(0.0);
   ho.progress = [clock, previous, tol = hc.tol](long step, double residual, long gmres) {
     if (step == 0) clock->reset();
     std::string left;
-    if (step > 0 && *previous > residual && residual > tol) {
+    if (step > 0 && residual < 0.5 * *previous && residual > tol) {
       const double steps = std::ceil(std::log(tol / residual) / std::log(residual / *previous));
       left = fmt::format("; about {:.0f} more step{}, {}", steps, steps == 1.0 ? "" : "s",
                          time_left(clock->seconds(), static_cast<double>(step), static_cast<double>(step) + steps));
@@ -567,7 +587,7 @@ void run_hopf(const CaseArgs& a) {
   reset_phase_peak();
   memory_probe("Hopf stage start");
 
-  const stability::HopfOptions ho = hopf_options(hc, dyn, guess.w, p, k);
+  const stability::HopfOptions ho = point_options(hc, hopf_options(hc, dyn, guess.w, p, k));
   Stopwatch hopf_clock;
   nlohmann::json first_order;
   const stability::HopfResult h = solve_flutter_point(hc, dyn, p, guess, ho, sopts, first_order);

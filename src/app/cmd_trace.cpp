@@ -377,7 +377,7 @@ TraceState first_point(const HopfModel& model, const TraceCase& t, const flow::S
   nlohmann::json info;
   const stability::HopfGuess g = bracket(hc, dyn, w0, p, k, values, out, info);
   nlohmann::json first_order;
-  h = solve_flutter_point(hc, dyn, p, g, hopf_options(hc, dyn, w0, p, k), sopts, first_order);
+  h = solve_flutter_point(hc, dyn, p, g, point_options(hc, hopf_options(hc, dyn, w0, p, k)), sopts, first_order);
   if (!h.converged) fail("the first point of the trace (M = {}) did not converge: {}", t.mach_start, h.message);
   s.q = g.q;
   return s;

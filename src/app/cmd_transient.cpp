@@ -27,6 +27,7 @@
 #include "aerohopf/timedomain/transient.hpp"
 #include "commands.hpp"
 #include "hopf_case.hpp"
+#include "progress.hpp"
 #include "plot.hpp"
 
 namespace aerohopf::app {
@@ -158,6 +159,7 @@ class Recorder {
 
   std::vector<double> times, values;  ///< the analysed coordinate q_{response} against time, minus `offset`
   double offset = 0.0;                ///< its static value (non-zero about a deflected equilibrium)
+  double t_end = 0.0;                 ///< where the run ends, for the progress lines' time left
   std::string stop_reason;            ///< why this observer stopped the run ("" if it did not)
   bool diverged = false;
   int interrupted = 0;                ///< the signal that stopped the run (0: none)
@@ -215,11 +217,14 @@ bool Recorder::record(double tt, const std::vector<double>& w, const timedomain:
   if (report) {
     std::string q;
     for (int m = 0; m < n; ++m) q += fmt::format("{}{:+.4e}", m ? ", " : "", s[m]);
+    // The time left at the rate of the run so far (in flow time per second of wall time).
+    const std::string left = t_end > t0_ ? time_left(clock_.seconds(), tt - t0_, t_end - t0_) : std::string();
     spdlog::info(
-        "t = {:.5g} ({:.1f} periods): q = ({}); max |q{}| over the period {:.4e} ({:.4g} x the first "
-        "period's); {} steps, last {:.3g}, {:.1f} s",
-        tt, (tt - t0_) / period_, q, response_ + 1, amp_period_, amp_first_ > 0.0 ? amp_period_ / amp_first_ : 0.0,
-        st.steps, st.last_step, clock_.seconds());
+        "t = {:.5g} ({:.1f} of {:.1f} periods): q = ({}); max |q{}| over the period {:.4e} ({:.4g} x the first "
+        "period's); {} steps, last {:.3g}, {:.1f} s{}{}",
+        tt, (tt - t0_) / period_, (t_end - t0_) / period_, q, response_ + 1, amp_period_,
+        amp_first_ > 0.0 ? amp_period_ / amp_first_ : 0.0, st.steps, st.last_step, clock_.seconds(),
+        left.empty() ? "" : "; ", left);
     amp_period_ = 0.0;
     while (next_report_ <= tt) next_report_ += period_;
   }
@@ -357,6 +362,7 @@ TransientRun run_transient(const TransientCase& tc, const Equilibrium& eq, const
   const GracefulStop graceful;  // from here a signal stops the integration at its next step, and the summary is written
   Recorder rec(sys, tc, period, out);
   rec.offset = q_static[static_cast<std::size_t>(rec.response())];
+  rec.t_end = to.t_end;
   const timedomain::TransientObserver obs = [&rec](double t, const std::vector<double>& ww,
                                                    const timedomain::TransientStats& st) { return rec(t, ww, st); };
   const timedomain::TransientResult res =

@@ -44,11 +44,16 @@ struct HopfCase {
   double omega_max = 0.0;  // of the transfer table; 0: 1.5 x the highest natural frequency
   stability::EigenOptions eig;
   std::string preconditioner = "auto";
-  coupling::ShiftedSolveOptions dynamics;  // how the Newton matrix's products are formed (hopf.newton_products)
+  /// How the Newton matrix's products are formed (hopf.newton_products) and its flow block
+  /// preconditioned (hopf.flow_preconditioner: the multigrid cycle by default).
+  coupling::ShiftedSolveOptions dynamics;
   int krylov_dim = 30, max_restarts = 4;  // the Newton steps' GMRES
   bool float_basis = true;                // its Krylov basis in single precision (hopf.krylov_basis)
   bool first_order_start = false;  // also implied by transfer.order = 1 (hopf.transfer_order)
   double tol = 1e-10;
+  /// The linear tolerance ||F + J du|| <= eta ||F|| of the Newton steps from the eigen start
+  /// (hopf.newton_forcing, point_options); 0: the Eisenstat-Walker forcing term.
+  double newton_forcing = 1e-4;
   /// The full Hopf form [w, P1, P2, mu, omega] (hopf.form = "full", or "auto" at non-zero
   /// incidence, where the static aeroelastic equilibrium depends on mu) instead of the reduced
   /// form on the rigid steady flow.
@@ -90,6 +95,9 @@ stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDyna
 /// preconditioner level.
 stability::HopfOptions hopf_options(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,
                                     const std::vector<double>& w0, const std::vector<double>& p, std::size_t k);
+/// `ho` for a flutter point solved from the eigen start: the linear tolerance of
+/// hopf.newton_forcing (the continuation's correctors keep the Eisenstat-Walker term).
+stability::HopfOptions point_options(const HopfCase& hc, stability::HopfOptions ho);
 /// The static aeroelastic equilibrium R(w, p) = 0 from w (the rigid flow): block Gauss-Seidel
 /// between the flow's steady solver on the deflected grid and the structure's rows; fails if it
 /// does not settle. k: the Hopf parameter's index in p (for the messages).

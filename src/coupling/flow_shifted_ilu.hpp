@@ -40,13 +40,13 @@ class FlowShiftedIlu {
   /// A singular pivot is reported with its cell of `flow`.
   /// With fill > 0, A must have the pattern of ILU(fill) (first_order_flow_jacobian); a complex
   /// shift is then factored by complex block ILU on it (ILU(fill) of A - sigma I), not D-ILU.
-  /// With `multigrid` on, the multigrid cycle instead (fill must be 0; A is kept, moved in from
+  /// With `multigrid` on (for this grid's size), the multigrid cycle instead (fill must be 0; A is kept, moved in from
   /// an rvalue float Jacobian). solve() is then safe from several threads at once.
   template <class M>
   FlowShiftedIlu(M&& A, Complex sigma, const flow::EulerSystem& flow, int fill = 0, const flow::MultigridSettings& multigrid = flow::MultigridSettings::off())
       : complex_(sigma.imag() != 0.0), filled_(fill > 0) {
     try {
-      if (multigrid.on) {
+      if (multigrid.used_for(flow.n_cells())) {
         AEROHOPF_CHECK(fill == 0, "the multigrid preconditioner smooths by D-ILU without fill (preconditioner_fill = {})",
                        fill);
         if constexpr (std::is_same_v<std::decay_t<M>, flow::FloatBlockMatrix>) {
@@ -78,6 +78,24 @@ class FlowShiftedIlu {
       fail("{} (A - ({:.6g} + {:.6g}i) I, the first-order flow Jacobian, at {})", e.what(), sigma.real(), sigma.imag(),
            flow.cell_name(static_cast<std::size_t>(e.row())));
     }
+  }
+
+  /// The multigrid cycle only (false otherwise, nothing done): the same A with a new shift; the
+  /// levels and the coarse operators are kept, only the smoothers and the coarsest level are
+  /// factored again.
+  bool refactor(Complex sigma, const flow::EulerSystem& flow) {
+    if (!mg_) return false;
+    complex_ = sigma.imag() != 0.0;
+    try {
+      mg_->factor(sigma);
+    } catch (const linalg::SingularPivot& e) {
+      if (mg_->failed_level() > 0)
+        fail("{} (A - ({:.6g} + {:.6g}i) I, the first-order flow Jacobian, at the multigrid's coarse level {} of {} cells)",
+             e.what(), sigma.real(), sigma.imag(), mg_->failed_level(), mg_->level_rows(mg_->failed_level()));
+      fail("{} (A - ({:.6g} + {:.6g}i) I, the first-order flow Jacobian, at {})", e.what(), sigma.real(), sigma.imag(),
+           flow.cell_name(static_cast<std::size_t>(e.row())));
+    }
+    return true;
   }
 
   void solve(const double* r_re, const double* r_im, double* z_re, double* z_im) const {

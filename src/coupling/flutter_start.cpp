@@ -192,14 +192,25 @@ AeroTransfer::AeroTransfer(const AeroelasticSystem& sys, const double* w0, doubl
   }
 }
 
-std::unique_ptr<detail::FlowShiftedIlu> AeroTransfer::preconditioner(double omega) const {
-  if (opts_.order == 1)
-    return std::make_unique<detail::FlowShiftedIlu>(A_, Complex(0.0, omega), sys_.flow(), 0, opts_.multigrid);
+AeroTransfer::~AeroTransfer() = default;
+AeroTransfer::AeroTransfer(AeroTransfer&&) noexcept = default;
+
+const detail::FlowShiftedIlu& AeroTransfer::preconditioner(double omega) const {
+  // The multigrid cycle's levels and coarse operators serve every frequency (R P = I: the shift
+  // is the same on each level), so only its smoothers are factored again: AGARD medium, the
+  // first-order Jacobian and the Galerkin products are then built once, not once per frequency.
+  if (pre_ && pre_->refactor(Complex(0.0, omega), sys_.flow())) return *pre_;
+  pre_.reset();
+  if (opts_.order == 1) {
+    pre_ = std::make_unique<detail::FlowShiftedIlu>(A_, Complex(0.0, omega), sys_.flow(), 0, opts_.multigrid);
+    return *pre_;
+  }
   // (The second-order operator's own blocks on this stencil instead: GMRES(20) stalls at 0.97 of
   // ||b|| on AGARD coarse at the lowest table frequency. The first-order Jacobian it is.)
   const int fill = opts_.preconditioner_fill;
-  return std::make_unique<detail::FlowShiftedIlu>(detail::first_order_flow_jacobian(sys_, w0_.data(), fill),
+  pre_ = std::make_unique<detail::FlowShiftedIlu>(detail::first_order_flow_jacobian(sys_, w0_.data(), fill),
                                                   Complex(0.0, omega), sys_.flow(), fill, opts_.multigrid);
+  return *pre_;
 }
 
 std::vector<std::function<void(const double*, double*)>> AeroTransfer::exact_products() const {
@@ -227,7 +238,7 @@ Eigen::MatrixXcd AeroTransfer::solve_transfer(double omega, const TransferOption
   // Structural motion x_s = [q; i omega q]: the flow responds to A_fs,q + i omega A_fs,qdot.
   // Column c of b = A_fs,q + i omega A_fs,qdot, formed as it is solved.
   shifted_flow_solve(
-      sys_.n_flow(), operator_matrix(), *preconditioner(omega), omega, n,
+      sys_.n_flow(), operator_matrix(), preconditioner(omega), omega, n,
       [&](Eigen::Index c, double* re, double* im) {
         for (Eigen::Index i = 0; i < Afs_.rows(); ++i) {
           re[i] = Afs_(i, c);
@@ -257,7 +268,7 @@ Eigen::VectorXcd AeroTransfer::flow_response(double omega, const Eigen::VectorXc
   if (warm) Y = last_Y_ * xs.head(n);
   Eigen::MatrixXcd().swap(last_Y_);
   shifted_flow_solve(
-      sys_.n_flow(), operator_matrix(), *preconditioner(omega), omega, 1,
+      sys_.n_flow(), operator_matrix(), preconditioner(omega), omega, 1,
       [&](Eigen::Index, double* re, double* im) {
         for (Eigen::Index i = 0; i < b.size(); ++i) {
           re[i] = b[i].real();
@@ -397,6 +408,9 @@ void refine_crossing(const AeroelasticDynamics& dyn, const AeroTransfer& H, cons
   for (evaluations = 0; evaluations < o.refine_evaluations;) {
     PkEigenvalue trial = e;
     double xt = x;
+    // Every evaluation to the direct tolerance: the first to the table's instead (1e-6) corrupted
+    // the secant's slope (AGARD medium: mismatches 2.7e-4, 1.0e-4, 3.7e-5 against 3.4e-4, 4.8e-5,
+    // 2.2e-9) and cost more than it saved.
     const Eigen::MatrixXcd Hs = H.evaluate(w1);
     ++evaluations;
     if (!frozen_crossing(dyn, Hs, p, k, xt, trial)) return;  // keep the last good crossing

@@ -1,12 +1,17 @@
 #include "aerohopf/flow/multigrid_levels.hpp"
 
+#include <string>
+
 #include <algorithm>
 
 namespace aerohopf::flow {
 
 MultigridSettings read_multigrid_settings(const Section& s, const char* key, const MultigridSettings& defaults) {
   MultigridSettings m = defaults;
-  m.on = s.get_choice(key, m.on ? "multigrid" : "ilu", {"multigrid", "ilu"}) == "multigrid";
+  const std::string fallback = !m.on ? "ilu" : m.min_cells > 0 ? "auto" : "multigrid";
+  const std::string choice = s.get_choice(key, fallback, {"multigrid", "ilu", "auto"});
+  m.on = choice != "ilu";
+  m.min_cells = choice == "auto" ? MultigridSettings::kAutoMinCells : 0;
   m.max_levels = s.get_int("multigrid_levels", m.max_levels, 1, 30);
   m.coarsest_cells = s.get_int("multigrid_coarsest", m.coarsest_cells, 1, 1000000);
   m.cycle.smoothing = s.get_int("multigrid_smoothing", m.cycle.smoothing, 1, 10);

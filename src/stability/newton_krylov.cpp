@@ -187,6 +187,7 @@ void configure(void* mem, const NewtonOptions& o) {
   check(KINSetFuncNormTol(mem, o.stop_at_ftol ? o.ftol : 1e-3 * o.ftol), "KINSetFuncNormTol");
   check(KINSetScaledStepTol(mem, o.step_tol), "KINSetScaledStepTol");
   check(KINSetMaxSetupCalls(mem, o.max_setup_calls), "KINSetMaxSetupCalls");
+  if (o.reuse_setup) check(KINSetNoInitSetup(mem, SUNTRUE), "KINSetNoInitSetup");
   if (o.forcing == NewtonOptions::Forcing::Constant) {
     check(KINSetEtaForm(mem, KIN_ETACONSTANT), "KINSetEtaForm");
     check(KINSetEtaConstValue(mem, o.eta), "KINSetEtaConstValue");
@@ -335,8 +336,22 @@ NewtonResult newton_krylov_past_stalls(sun::Context& ctx, std::vector<double>& u
     NewtonOptions tight = options;
     tight.forcing = NewtonOptions::Forcing::Constant;
     tight.eta = 1e-4;
-    tight.stop_at_ftol = false;  // from a point already at ftol: at least one more step
-    NewtonResult nr = newton_krylov(ctx, u, problem, tight);
+    // From a point already at ftol, at least one more step; from above it, KINSOL's own stop at
+    // ftol (going on to 1e-3 ftol costs a step that gains nothing: AGARD medium, M 0.96, 150
+    // GMRES iterations from 4.9e-12 at ftol 1e-10).
+    tight.stop_at_ftol = options.stop_at_ftol && total.final_residual > options.ftol;
+    // The stalled run's preconditioner was set up at most a few steps back; a new setup at the
+    // same point costs as much as a dozen GMRES iterations (AGARD medium Hopf: 15 s).
+    tight.reuse_setup = static_cast<bool>(problem.setup);
+    // The progress callback numbers the steps on from the stalled run's: its step 0 is the point
+    // the stalled run stopped at, which that run never reported (unless it is the initial guess).
+    NewtonProblem more_steps = problem;
+    if (problem.on_step) {
+      more_steps.on_step = [&problem, offset = total.iterations](long step, double residual, long gmres) {
+        if (step + offset > 0) problem.on_step(step + offset, residual, gmres);
+      };
+    }
+    NewtonResult nr = newton_krylov(ctx, u, more_steps, tight);
     nr.iterations += total.iterations;
     nr.linear_iterations += total.linear_iterations;
     nr.residual_evals += total.residual_evals;

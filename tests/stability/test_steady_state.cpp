@@ -139,3 +139,68 @@ TEST(NewtonKrylov, StopsAtFtolWhenTheEstimatedNextStepIsBelowStepTol) {
 }  // namespace
 }  // namespace aerohopf::stability
 
+
+namespace aerohopf::stability {
+namespace {
+
+TEST(NewtonKrylov, ContinuesPastAStallOnTheSamePreconditioner) {
+  // A u = b with A tridiagonal (4, -1) and a Jacobi preconditioner, from u = 2, with a loose
+  // step_tol (3e-2): the Eisenstat-Walker steps shrink below it while the residual is still far
+  // above ftol, and KINSOL stops (KIN_STEP_LT_STPTOL, after refreshing the preconditioner at that
+  // point). newton_krylov_past_stalls goes on from there with linear solves to 1e-4 and the
+  // preconditioner it has: no second setup at the same point, every iterate reported once and
+  // in order, and the solution to the accuracy the final residual allows (||A^-1||_inf <= 1/2
+  // for this diagonally dominant A).
+  const int n = 60;
+  std::vector<double> b(n), exact(n);
+  for (int i = 0; i < n; ++i) exact[i] = std::sin(0.1 * i) + 2.0;
+  const auto apply = [&](const double* v, double* out) {
+    for (int i = 0; i < n; ++i) out[i] = 4.0 * v[i] - (i > 0 ? v[i - 1] : 0.0) - (i + 1 < n ? v[i + 1] : 0.0);
+  };
+  apply(exact.data(), b.data());
+  NewtonProblem prob;
+  prob.residual = [&](const double* u, double* f) {
+    apply(u, f);
+    for (int i = 0; i < n; ++i) f[i] -= b[i];
+  };
+  prob.jacobian_times = [&](const double*, const double* v, double* jv) { apply(v, jv); };
+  std::vector<long> events;  // -1: a setup; k >= 0: step k reported
+  prob.setup = [&](const double*) { events.push_back(-1); };
+  prob.precondition = [&](const double*, const double* r, double* z) {
+    for (int i = 0; i < n; ++i) z[i] = 0.25 * r[i];
+  };
+  prob.on_step = [&](long step, double, long) { events.push_back(step); };
+  NewtonOptions o;
+  o.ftol = 1e-11;
+  o.step_tol = 3e-2;
+  o.stop_at_ftol = true;
+  o.max_setup_calls = 1000;
+  std::vector<double> first(n, 2.0);
+  aerohopf::sundials::Context ctx;
+  const NewtonResult alone = newton_krylov(ctx, first, prob, o);
+  ASSERT_EQ(alone.flag_name, "KIN_STEP_LT_STPTOL") << "the set-up no longer stalls: " << alone.message;
+  ASSERT_GT(alone.final_residual, 1e3 * o.ftol);
+  events.clear();
+  std::vector<double> u(n, 2.0);
+  const NewtonResult r = newton_krylov_past_stalls(ctx, u, prob, o);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_GT(r.iterations, alone.iterations);
+  long expected = 0;
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    if (events[i] >= 0) {
+      EXPECT_EQ(events[i], expected++) << "event " << i;
+    } else if (i > 0) {
+      EXPECT_GE(events[i - 1], 0) << "two setups with no step between them (event " << i << ")";
+    }
+  }
+  EXPECT_EQ(expected, r.iterations);
+  std::cout << r.iterations << " Newton steps (" << alone.iterations << " before the stall), residual "
+            << r.final_residual << "\n";
+  EXPECT_LE(r.final_residual, o.ftol);
+  double err = 0.0;
+  for (int i = 0; i < n; ++i) err = std::max(err, std::abs(u[i] - exact[i]));
+  EXPECT_LE(err, 0.5 * r.final_residual * 1.01);
+}
+
+}  // namespace
+}  // namespace aerohopf::stability

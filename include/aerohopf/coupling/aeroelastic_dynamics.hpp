@@ -38,8 +38,8 @@ struct ShiftedSolveOptions {
   /// (no fill); k, complex block ILU(k) of it.
   int preconditioner_fill = 0;
   /// The flow block by the multigrid cycle with D-ILU smoothing (flow/multigrid_levels.hpp;
-  /// needs preconditioner_fill 0), or by block ILU alone (the default: on AGARD medium the
-  /// cycle's dearer iterations cost more than they save in the Hopf Newton steps).
+  /// needs preconditioner_fill 0), or by block ILU alone (the default here; the hopf, trace and
+  /// transient commands use the cycle unless hopf.flow_preconditioner = "ilu").
   flow::MultigridSettings multigrid = flow::MultigridSettings::off();
   int restart = 60;          ///< Exact level: GMRES(m) on the real 2N form
   int max_iters = 1200;

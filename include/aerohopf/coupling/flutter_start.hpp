@@ -71,6 +71,8 @@ class AeroTransfer {
   /// 0.01 omega_max. Throws aerohopf::Error if a flow solve fails.
   AeroTransfer(const AeroelasticSystem& sys, const double* w0, double omega_min, double omega_max,
                const TransferOptions& o = {}, const Progress& progress = {});
+  ~AeroTransfer();
+  AeroTransfer(AeroTransfer&&) noexcept;
 
   /// Interpolated H_eff(omega), omega in [omega_min, omega_max] (throws outside).
   Eigen::MatrixXcd at(double omega) const;
@@ -96,8 +98,9 @@ class AeroTransfer {
   /// solved to o.rel_tol from Y as it comes in (if it has n columns), and left in Y.
   Eigen::MatrixXcd solve_transfer(double omega, const TransferOptions& o, Eigen::MatrixXcd& Y) const;
 
-  /// The block ILU of the shifted first-order flow Jacobian, A_ff - i omega.
-  std::unique_ptr<detail::FlowShiftedIlu> preconditioner(double omega) const;
+  /// The preconditioner of the shifted first-order flow Jacobian, A_ff - i omega (kept in pre_
+  /// until the next frequency's).
+  const detail::FlowShiftedIlu& preconditioner(double omega) const;
   /// The exact A_ff of the table's order on a complex pair [x_re; x_im] (dual numbers, double).
   /// One for each thread of the flow solves (the first on sys_, the others on its copies).
   std::vector<std::function<void(const double*, double*)>> exact_products() const;
@@ -112,6 +115,7 @@ class AeroTransfer {
   std::vector<double> nodes_, weights_;  ///< ascending, with the barycentric weights
   std::vector<Eigen::MatrixXcd> H_;
   mutable Eigen::MatrixXcd last_Y_;  ///< the last evaluate()'s flow response (empty: none)
+  mutable std::unique_ptr<detail::FlowShiftedIlu> pre_;  ///< the last frequency's preconditioner
   mutable long iterations_ = 0;
   mutable int solves_ = 0;
 };

@@ -15,6 +15,8 @@ namespace aerohopf::flow {
 /// shifted solves, the p-k table and the transients' Newton iterations.
 struct MultigridSettings {
   bool on = true;            ///< false: block ILU alone
+  /// On grids of fewer cells, block ILU alone all the same ("auto": kAutoMinCells).
+  int min_cells = 0;
   int max_levels = 10;       ///< at most this many coarse levels ...
   int coarsest_cells = 2000; ///< ... down to the first with at most this many cells
   /// Two ILU steps before and after each coarse correction, the correction scaled by 1.5 (the
@@ -27,6 +29,12 @@ struct MultigridSettings {
     s.cycle.smoothing = 1;
     return s;
   }
+  /// "auto": below this many cells block ILU alone does as well for less (AGARD tiny, 2,688
+  /// cells: the trace and transient tests ran 1.4 to 2.5 times as long with the cycle; coarse,
+  /// 23,808 cells, and medium gain).
+  static constexpr int kAutoMinCells = 10000;
+  /// Whether a system of `cells` cells gets the cycle.
+  bool used_for(std::size_t cells) const { return on && cells >= static_cast<std::size_t>(min_cells); }
   static MultigridSettings off() {
     MultigridSettings s;
     s.on = false;
@@ -34,7 +42,8 @@ struct MultigridSettings {
   }
 };
 
-/// Reads `key` ("multigrid" | "ilu"), multigrid_levels, multigrid_coarsest, multigrid_smoothing,
+/// Reads `key` ("multigrid" | "ilu" | "auto": the cycle from kAutoMinCells cells on; the default
+/// is the choice `defaults` stands for), multigrid_levels, multigrid_coarsest, multigrid_smoothing,
 /// multigrid_correction and multigrid_cycle.
 /// Absent keys keep the values of `defaults`.
 MultigridSettings read_multigrid_settings(const Section& s, const char* key, const MultigridSettings& defaults);

@@ -48,6 +48,9 @@ struct NewtonOptions {
   /// (theta < 0.1 times the last), was also <= step_tol (the caller continues otherwise). Default: KINSOL goes on to
   /// 1e-3 ftol, or to a step below step_tol, which near round-off costs a step that gains nothing.
   bool stop_at_ftol = false;
+  /// The first Newton step uses the preconditioner already set up (KINSetNoInitSetup), e.g. when
+  /// continuing from the point where the last solve of the same problem stopped.
+  bool reuse_setup = false;
 };
 
 struct NewtonResult {
@@ -72,8 +75,8 @@ NewtonResult newton_krylov(aerohopf::sundials::Context& ctx, std::vector<double>
 
 /// newton_krylov, continued past stalls: a stop on a step below step_tol with the residual still
 /// above ftol, or at ftol after a step above step_tol, goes on from that point with linear solves
-/// to 1e-4 and at least one more step, up to `retries` times while each run at least halves the
-/// residual. The Eisenstat-Walker forcing term after a stalled step is near 1, so a plain restart
+/// to 1e-4 (and, from a point already at ftol, at least one more step) and the preconditioner of
+/// the stalled run, up to `retries` times while each run at least halves the residual. The Eisenstat-Walker forcing term after a stalled step is near 1, so a plain restart
 /// would take one loose step and stall again. Iteration counts and the histories are summed over
 /// the runs; the flag and message are the last run's.
 NewtonResult newton_krylov_past_stalls(aerohopf::sundials::Context& ctx, std::vector<double>& u,

@@ -1,0 +1,53 @@
+// The multigrid keys of a case file: "multigrid", "ilu" and "auto" (the cycle from
+// MultigridSettings::kAutoMinCells cells on), the default each stands for, and an unknown choice
+// as a one-line error naming the key.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "aerohopf/core/case_file.hpp"
+#include "aerohopf/core/error.hpp"
+#include "aerohopf/flow/multigrid_levels.hpp"
+
+namespace aerohopf::flow {
+namespace {
+
+MultigridSettings read(const std::string& text, const MultigridSettings& defaults) {
+  return read_multigrid_settings(CaseFile::parse(text, "case.toml").section("hopf"), "flow_preconditioner", defaults);
+}
+
+TEST(MultigridSettings, AutoUsesTheCycleFromTheThresholdOn) {
+  const MultigridSettings a = read("[hopf]\nflow_preconditioner = \"auto\"\n", MultigridSettings::off());
+  EXPECT_TRUE(a.on);
+  EXPECT_EQ(a.min_cells, MultigridSettings::kAutoMinCells);
+  EXPECT_FALSE(a.used_for(MultigridSettings::kAutoMinCells - 1));
+  EXPECT_TRUE(a.used_for(MultigridSettings::kAutoMinCells));
+  const MultigridSettings m = read("[hopf]\nflow_preconditioner = \"multigrid\"\n", a);
+  EXPECT_TRUE(m.used_for(1));
+  const MultigridSettings i = read("[hopf]\nflow_preconditioner = \"ilu\"\n", a);
+  EXPECT_FALSE(i.used_for(1000000));
+}
+
+TEST(MultigridSettings, AbsentKeyKeepsTheDefaultsChoiceAndCycle) {
+  MultigridSettings automatic = MultigridSettings::shifted();
+  automatic.min_cells = MultigridSettings::kAutoMinCells;
+  const MultigridSettings d = read("[hopf]\nmultigrid_smoothing = 3\n", automatic);
+  EXPECT_EQ(d.min_cells, MultigridSettings::kAutoMinCells);
+  EXPECT_EQ(d.cycle.smoothing, 3);
+  EXPECT_EQ(read("[hopf]\n", MultigridSettings::shifted()).min_cells, 0);
+  EXPECT_FALSE(read("[hopf]\n", MultigridSettings::off()).on);
+}
+
+TEST(MultigridSettings, UnknownChoiceNamesTheKey) {
+  try {
+    read("[hopf]\nflow_preconditioner = \"amg\"\n", MultigridSettings::off());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("flow_preconditioner"), std::string::npos) << what;
+    EXPECT_NE(what.find("case.toml"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace aerohopf::flow
