@@ -90,13 +90,14 @@ HopfCase read_hopf_case(const CaseFile& cf) {
   automatic.min_cells = flow::MultigridSettings::kAutoMinCells;
   h.dynamics.multigrid = flow::read_multigrid_settings(hs, "flow_preconditioner", automatic);
   h.transfer.multigrid = flow::read_multigrid_settings(hs, "transfer_preconditioner", h.transfer.multigrid);
-  if (h.dynamics.multigrid.on && h.dynamics.multigrid.min_cells == 0 && h.dynamics.preconditioner_fill > 0)
-    fail("{}: preconditioner_fill = {} needs flow_preconditioner = \"ilu\" or \"auto\" (the multigrid smooths without fill)",
-         hs.where("preconditioner_fill"), h.dynamics.preconditioner_fill);
-  if (h.dynamics.multigrid.on && h.dynamics.preconditioner_fill > 0) h.dynamics.multigrid.on = false;
-  if (h.transfer.multigrid.on && h.dynamics.preconditioner_fill > 0)
-    fail("{}: preconditioner_fill = {} needs transfer_preconditioner = \"ilu\" (the multigrid smooths without fill)",
-         hs.where("preconditioner_fill"), h.dynamics.preconditioner_fill);
+  if (const int fill = h.dynamics.preconditioner_fill; fill > 0) {  // the multigrid smooths without fill
+    if (h.dynamics.multigrid.on && h.dynamics.multigrid.min_cells == 0)
+      fail("{}: preconditioner_fill = {} needs flow_preconditioner = \"ilu\" or \"auto\"", hs.where("preconditioner_fill"),
+           fill);
+    if (h.transfer.multigrid.on)
+      fail("{}: preconditioner_fill = {} needs transfer_preconditioner = \"ilu\"", hs.where("preconditioner_fill"), fill);
+    h.dynamics.multigrid.on = false;
+  }
   h.eig.krylov_dim = hs.get_int("eigen_krylov_dim", 30, 4, 500);
   h.eig.n_wanted = hs.get_int("eigen_wanted", 4, 1, 50);
   h.tol = hs.get_double("tolerance", 1e-10, 1e-14, 1e-2);

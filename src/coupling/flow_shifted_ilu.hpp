@@ -72,11 +72,7 @@ class FlowShiftedIlu {
       }
       complex_ilu_.factor(std::forward<M>(A), sigma);
     } catch (const linalg::SingularPivot& e) {
-      if (mg_ && mg_->failed_level() > 0)
-        fail("{} (A - ({:.6g} + {:.6g}i) I, the first-order flow Jacobian, at the multigrid's coarse level {} of {} cells)",
-             e.what(), sigma.real(), sigma.imag(), mg_->failed_level(), mg_->level_rows(mg_->failed_level()));
-      fail("{} (A - ({:.6g} + {:.6g}i) I, the first-order flow Jacobian, at {})", e.what(), sigma.real(), sigma.imag(),
-           flow.cell_name(static_cast<std::size_t>(e.row())));
+      singular(e, sigma, flow);
     }
   }
 
@@ -85,15 +81,10 @@ class FlowShiftedIlu {
   /// factored again.
   bool refactor(Complex sigma, const flow::EulerSystem& flow) {
     if (!mg_) return false;
-    complex_ = sigma.imag() != 0.0;
     try {
       mg_->factor(sigma);
     } catch (const linalg::SingularPivot& e) {
-      if (mg_->failed_level() > 0)
-        fail("{} (A - ({:.6g} + {:.6g}i) I, the first-order flow Jacobian, at the multigrid's coarse level {} of {} cells)",
-             e.what(), sigma.real(), sigma.imag(), mg_->failed_level(), mg_->level_rows(mg_->failed_level()));
-      fail("{} (A - ({:.6g} + {:.6g}i) I, the first-order flow Jacobian, at {})", e.what(), sigma.real(), sigma.imag(),
-           flow.cell_name(static_cast<std::size_t>(e.row())));
+      singular(e, sigma, flow);
     }
     return true;
   }
@@ -125,6 +116,14 @@ class FlowShiftedIlu {
   }
 
  private:
+  /// A singular pivot of A - sigma I, reported with its cell of `flow` or its coarse level.
+  [[noreturn]] void singular(const linalg::SingularPivot& e, Complex sigma, const flow::EulerSystem& flow) const {
+    if (mg_ && mg_->failed_level() > 0)
+      fail("{} (A - ({:.6g} + {:.6g}i) I, the first-order flow Jacobian, at the multigrid's coarse level {} of {} cells)",
+           e.what(), sigma.real(), sigma.imag(), mg_->failed_level(), mg_->level_rows(mg_->failed_level()));
+    fail("{} (A - ({:.6g} + {:.6g}i) I, the first-order flow Jacobian, at {})", e.what(), sigma.real(), sigma.imag(),
+         flow.cell_name(static_cast<std::size_t>(e.row())));
+  }
   std::size_t n_real() const { return static_cast<std::size_t>(kNv) * static_cast<std::size_t>(real_.block_rows()); }
   bool complex_, filled_;
   linalg::BlockIlu0<kNv, float> real_;
