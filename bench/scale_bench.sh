@@ -11,18 +11,22 @@
 # With --boundary PRESET, also the boundary from M 0.5 to 1.14 (aerohopf trace) on that preset, in
 # steady-solve equivalents of the same preset's steady run. Results: bench/results/scale.json
 # (merged into an existing file, so presets run at different times accumulate).
-# `fine` is a long case (hours on 2 cores); run it in the background:
-#   nohup bench/scale_bench.sh build/release fine > out/scale_fine.log 2>&1 &
-# Usage: bench/scale_bench.sh [build dir] [presets...] [--boundary PRESET]
+# `fine` is a long case (hours on 2 cores); run it in the background, and after a kill run the same
+# command with --resume, which keeps the finished steady runs and resumes `hopf` and `trace` from
+# their checkpoints:
+#   nohup bench/scale_bench.sh build/release fine --resume > out/scale_fine.log 2>&1 &
+# Usage: bench/scale_bench.sh [build dir] [presets...] [--boundary PRESET] [--resume]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
 shift || true
 presets=()
 boundary=""
+resume=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --boundary) boundary=$2; shift 2 ;;
+    --resume) resume=--resume; shift ;;
     *) presets+=("$1"); shift ;;
   esac
 done
@@ -35,13 +39,15 @@ mkdir -p bench/results out
 bin="$build/src/aerohopf"
 case_file=examples/agard445/agard445.toml
 for p in "${presets[@]}"; do
-  "$bin" steady "$case_file" --out "out/scale_steady_$p" --set grid.preset=$p | tee "out/scale_steady_$p.log"
-  "$bin" hopf "$case_file" --out "out/scale_hopf_$p" --set grid.preset=$p | tee "out/scale_hopf_$p.log"
+  [ -n "$resume" ] && [ -f "out/scale_steady_$p/summary.json" ] ||
+    "$bin" steady "$case_file" --out "out/scale_steady_$p" --set grid.preset=$p | tee "out/scale_steady_$p.log"
+  "$bin" hopf "$case_file" --out "out/scale_hopf_$p" --set grid.preset=$p $resume | tee ${resume:+-a} "out/scale_hopf_$p.log"
 done
 if [ -n "$boundary" ]; then
   [ -f "out/scale_steady_$boundary/summary.json" ] ||
     "$bin" steady "$case_file" --out "out/scale_steady_$boundary" --set grid.preset=$boundary
-  "$bin" trace "$case_file" --out "out/scale_trace_$boundary" --set grid.preset=$boundary | tee "out/scale_trace_$boundary.log"
+  "$bin" trace "$case_file" --out "out/scale_trace_$boundary" --set grid.preset=$boundary $resume |
+    tee ${resume:+-a} "out/scale_trace_$boundary.log"
 fi
 PRESETS="${presets[*]}" BOUNDARY="$boundary" python3 - <<'PY'
 import csv, json, os

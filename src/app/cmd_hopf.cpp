@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -29,6 +30,8 @@
 #include "commands.hpp"
 #include "hopf_case.hpp"
 #include "plot.hpp"
+#include "point_checkpoint.hpp"
+#include "trace_checkpoint.hpp"
 
 namespace aerohopf::app {
 
@@ -68,6 +71,7 @@ HopfCase read_hopf_case(const CaseFile& cf) {
   h.transfer.rel_tol = hs.get_double("transfer_tolerance", h.transfer.rel_tol, 1e-13, 1e-3);
   h.transfer.table_rel_tol = hs.get_double("transfer_table_tolerance", h.transfer.table_rel_tol, 1e-13, 1e-2);
   h.transfer.threads = hs.get_int("transfer_threads", default_threads(), 1, 64);
+  h.checkpoint_interval_s = hs.get_double("checkpoint_interval_s", h.checkpoint_interval_s, 0.0, 1e6);
   h.first_order_start = hs.get_bool("first_order_start", h.transfer.order == 1);
   if (h.transfer.order == 1 && !h.first_order_start)
     fail("{}: hopf.transfer_order = 1 finds the first-order system's Hopf point, so it needs first_order_start",
@@ -188,7 +192,8 @@ void plot_sweep(const std::string& out, const std::string& xlabel, bool log_x, i
 /// shift-invert Arnoldi on the whole system at every sweep value; writes sweep.csv.
 stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,
                              const std::vector<double>& w0, const std::vector<double>& p, std::size_t k,
-                             const std::vector<double>& values, const std::string& out, nlohmann::json& info) {
+                             const std::vector<double>& values, const std::string& out, nlohmann::json& info,
+                             coupling::TransferStore store) {
   const char* name = hc.sweep_speed ? "U/U_ref" : "mu";
   const Eigen::VectorXd wn = dyn.system().model().natural_frequencies();
   std::ostringstream sweep;
@@ -219,11 +224,12 @@ stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDyna
   const coupling::AeroTransfer H(dyn.system(), w0.data(), 0.0, omega_max, hc.transfer,
                                  [&](int j, double omega, int its) {
                                    const double t = table_clock.seconds();
-                                   spdlog::info("aerodynamic transfer H(i omega) {}/{} at omega = {:.5g}: {} GMRES "
-                                                "iterations ({:.1f} s; {})",
-                                                j + 1, hc.transfer.points, omega, its, t,
-                                                time_left(t, j + 1, hc.transfer.points));
-                                 });
+                                   spdlog::info("aerodynamic transfer H(i omega) {}/{} at omega = {:.5g}: {} ({:.1f} s; {})",
+                                                j + 1, hc.transfer.points, omega,
+                                                its >= 0 ? fmt::format("{} GMRES iterations", its) : "from the checkpoint",
+                                                t, time_left(t, j + 1, hc.transfer.points));
+                                 },
+                                 std::move(store));
   // The refinement's direct evaluations (n flow solves each) are the start's longest stretch.
   coupling::PkOptions pk = hc.pk;
   Stopwatch refine_clock;
@@ -321,7 +327,8 @@ std::unique_ptr<coupling::AeroelasticSystem> HopfModel::system(double mach) cons
 }
 
 std::vector<double> steady_equilibrium(const coupling::AeroelasticSystem& sys, std::vector<double>& wf,
-                                       const flow::SteadyOptions& sopts, flow::SteadyResult* result) {
+                                       const flow::SteadyOptions& sopts, flow::SteadyResult* result,
+                                       const SteadyHooks& hooks) {
   flow::EulerSystem flow = sys.flow();
   if (wf.size() != flow.size()) {
     wf.assign(flow.size(), 0.0);
@@ -330,9 +337,10 @@ std::vector<double> steady_equilibrium(const coupling::AeroelasticSystem& sys, s
   Stopwatch clock;
   // Every step at debug level; at info level at most one line every 10 s, so that long solves
   // (a fine grid, a cold start) show their progress and a trace's short warm solves stay quiet.
-  double residual0 = 0.0, last_info = 0.0;
+  double residual0 = hooks.residual0, last_info = 0.0;
   const flow::SteadyResult st = flow::solve_steady(flow, wf, sopts, [&](const flow::SteadyStep& s) {
     residual0 = std::max(residual0, s.residual);
+    if (hooks.on_step) hooks.on_step(s, wf);
     const auto level = s.wall_s - last_info >= 10.0 ? spdlog::level::info : spdlog::level::debug;
     if (level == spdlog::level::info) last_info = s.wall_s;
     spdlog::log(level, "steady flow at M = {:.6g}, step {}: order {}, residual {:.3e}, CFL {:.3g}, {} GMRES; {}",
@@ -546,7 +554,32 @@ stability::HopfResult solve_flutter_point(const HopfCase& hc, const coupling::Ae
 
 namespace {
 
-void run_hopf(const CaseArgs& a) {
+struct HopfArgs {
+  CaseArgs c;
+  bool resume = false;
+};
+
+/// Prepares `out` for a flutter point and returns its checkpoint: with --resume, what
+/// DIR/checkpoint holds (nothing, with a warning, if there is none); without, a new one (an
+/// earlier run's is removed, with a warning).
+PointCheckpoint start_point(const std::string& out, bool resume, const nlohmann::json& identity, std::size_t n_flow) {
+  const bool have = std::filesystem::exists(out + "/checkpoint/point.json");
+  if (resume && !have)
+    spdlog::warn("hopf --resume: {} holds no checkpoint (checkpoint/point.json); starting from the beginning", out);
+  else if (!resume && have)
+    spdlog::warn("hopf: {} holds the checkpoint of an earlier run; it is removed (use --resume to continue from it)", out);
+  PointCheckpoint ck(out, identity, resume, n_flow);  // read (and checked) before anything is removed
+  // A start taken from the checkpoint keeps the sweep files its run wrote.
+  std::vector<std::string> earlier;
+  for (const std::string& f : hopf_results())
+    if (!ck.has_start() || f.rfind("sweep", 0) != 0) earlier.push_back(f);
+  if (!resume) earlier.emplace_back("checkpoint");
+  start_results(out, earlier);
+  return ck;
+}
+
+void run_hopf(const HopfArgs& args) {
+  const CaseArgs& a = args.c;
   Stopwatch clock;
   const CaseFile cf = load_case(a);
   const grid::GridOptions gopts = grid::read_grid_options(cf.section("grid"));
@@ -557,19 +590,21 @@ void run_hopf(const CaseArgs& a) {
   check_grid_memory(gopts, "aerohopf hopf", kHopfBytesPerPoint);
   const HopfModel model = load_hopf_model(cf, gopts, fopts, hc);
   const std::unique_ptr<coupling::AeroelasticSystem> sys = model.system(fopts.mach);
-  start_results(out, hopf_results());
+  const structure::StructureOptions so = structure::read_structure_options(cf.section("structure"));
+  PointCheckpoint ck = start_point(
+      out, args.resume,
+      problem_identity(cf, model.grid,
+                       !hc.pitch_plunge && so.model == structure::StructureModel::mode_file ? so.mode_file : ""),
+      sys->n_flow());
   spdlog::info("hopf: {} model, M = {}, {} flow cells, {} structural dofs; sweeping {} from {} to {}",
                hc.pitch_plunge ? "pitch-plunge" : "wing", fopts.mach, sys->flow().n_cells(), sys->n_modes(),
                hc.sweep_speed ? "the speed ratio" : "mu", hc.start, hc.end);
 
   memory_probe("model built");
   // The rigid steady flow (symmetric case: it is the equilibrium for every mu and speed).
-  std::vector<double> w0;
-  {
-    std::vector<double> wf;  // the flow part alone: not needed past the steady solve
-    w0 = steady_equilibrium(*sys, wf, sopts);
-  }
-  const double steady_s = clock.seconds();
+  double resumed_s = 0.0;  // the earlier runs' share of the steady solve (0: none)
+  std::vector<double> w0 = checkpointed_steady(*sys, sopts, ck, hc.checkpoint_interval_s, resumed_s);
+  const double steady_s = clock.seconds() + resumed_s;
 
   const coupling::AeroelasticDynamics dyn(*sys, hc.dynamics);
   const double mu_fixed = model.mu_fixed;
@@ -580,9 +615,18 @@ void run_hopf(const CaseArgs& a) {
   memory_probe("steady state done");
   const double steady_peak = phase_peak_rss_mb();
   const bool phases = reset_phase_peak();
-  const stability::HopfGuess guess = bracket(hc, dyn, w0, p, k, values, out, start_info);
-  std::vector<double>().swap(w0);  // guess.w holds a copy (1 MB on AGARD coarse)
-  const double sweep_s = clock.seconds() - steady_s;
+  stability::HopfGuess guess;
+  const bool start_resumed = ck.has_start();
+  if (start_resumed) {
+    guess = ck.take_start(std::move(w0), start_info);
+    spdlog::info("eigen start: from the checkpoint ({} = {:.8g}, omega = {:.8g})", hc.sweep_speed ? "U/U_ref" : "mu",
+                 guess.mu, guess.omega);
+  } else {
+    guess = bracket(hc, dyn, w0, p, k, values, out, start_info, ck.transfer_store());
+    std::vector<double>().swap(w0);  // guess.w holds a copy (1 MB on AGARD coarse)
+    ck.save_start(guess, start_info);
+  }
+  const double sweep_s = clock.seconds() + resumed_s - steady_s;
   memory_probe("eigen start done");
   const double start_peak = phase_peak_rss_mb();
   reset_phase_peak();
@@ -643,7 +687,11 @@ void run_hopf(const CaseArgs& a) {
   j["sweep_s"] = sweep_s;
   j["hopf_s"] = hopf_s;
   j["hopf_over_steady"] = hopf_s / std::max(steady_s, 1e-300);
-  j["wall_s"] = clock.seconds();
+  j["wall_s"] = clock.seconds() + resumed_s;
+  if (resumed_s > 0.0 || start_resumed || ck.transfers_reused() > 0)  // what a resumed run took from the checkpoint
+    j["resumed"] = {{"steady_s_before", resumed_s},
+                    {"start_from_checkpoint", start_resumed},
+                    {"transfer_from_checkpoint", ck.transfers_reused()}};
   // Resetting the phase peak resets the process's own (getrusage) peak too: then the run's peak is
   // the largest phase peak, the output stage's included.
   j["peak_rss_mb"] = phases ? std::max({steady_peak, start_peak, hopf_peak, phase_peak_rss_mb()}) : peak_rss_mb();
@@ -671,9 +719,11 @@ void run_hopf(const CaseArgs& a) {
 }  // namespace
 
 Command register_hopf_command(CLI::App& app) {
-  auto args = std::make_shared<CaseArgs>();
+  auto args = std::make_shared<HopfArgs>();
   CLI::App* cmd = app.add_subcommand("hopf", "Flutter point as a Hopf bifurcation: hopf.json, sweep.csv, history.csv");
-  add_case_args(*cmd, *args);
+  add_case_args(*cmd, args->c);
+  cmd->add_flag("--resume", args->resume,
+                "continue a killed run from DIR/checkpoint (its steady flow and p-k flow solves) without redoing them");
   return {cmd, [args] { run_hopf(*args); }};
 }
 

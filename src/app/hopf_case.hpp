@@ -3,6 +3,7 @@
 // share (the model at a Mach number, the steady equilibrium, the eigen start, the Hopf options
 // and the reported flutter quantities).
 #include <algorithm>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -42,6 +43,7 @@ struct HopfCase {
   coupling::TransferOptions transfer;
   coupling::PkOptions pk;
   double omega_max = 0.0;  // of the transfer table; 0: 1.5 x the highest natural frequency
+  double checkpoint_interval_s = 300.0;  // `hopf --resume`: the steady iterate saved this often (0: every step)
   stability::EigenOptions eig;
   std::string preconditioner = "auto";
   /// How the Newton matrix's products are formed (hopf.newton_products) and its flow block
@@ -82,15 +84,24 @@ HopfModel load_hopf_model(const CaseFile& cf, const grid::GridOptions& gopts, co
 /// The values of the Hopf parameter p[k] to sweep: sweep_values, with densities mapped to mu.
 std::vector<double> sweep_parameter_values(const HopfModel& m);
 
+/// What a checkpointed steady solve adds: `on_step` sees each step with the flow after it, and
+/// `residual0` (> 0: a resumed solve's) is where the progress lines count the orders from.
+struct SteadyHooks {
+  std::function<void(const flow::SteadyStep&, const std::vector<double>& wf)> on_step;
+  double residual0 = 0.0;
+};
+
 /// The rigid steady flow of `sys`, from wf (the free stream if wf is empty; solved in place); the
 /// coupled rest state on it.
 std::vector<double> steady_equilibrium(const coupling::AeroelasticSystem& sys, std::vector<double>& wf,
-                                       const flow::SteadyOptions& sopts, flow::SteadyResult* result = nullptr);
+                                       const flow::SteadyOptions& sopts, flow::SteadyResult* result = nullptr,
+                                       const SteadyHooks& hooks = {});
 /// The eigen start (p-k or Arnoldi) over `values` of p[k]; writes sweep.csv and sweep.png; fills
 /// `info` with the start's crossing.
 stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,
                              const std::vector<double>& w0, const std::vector<double>& p, std::size_t k,
-                             const std::vector<double>& values, const std::string& out, nlohmann::json& info);
+                             const std::vector<double>& values, const std::string& out, nlohmann::json& info,
+                             coupling::TransferStore store = {});
 /// Newton options of the case, the equilibrium tolerance from the residual w0 reached, and the
 /// preconditioner level.
 stability::HopfOptions hopf_options(const HopfCase& hc, const coupling::AeroelasticDynamics& dyn,

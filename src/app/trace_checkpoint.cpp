@@ -15,7 +15,7 @@ namespace {
 /// Keys that change where a trace stops, or its threads, but none of its points.
 const std::set<std::string>& keys_outside_identity() {
   static const std::set<std::string> keys{"case.title", "trace.max_points", "trace.mach_end", "trace.flow_ahead",
-                                          "hopf.transfer_threads"};
+                                          "hopf.transfer_threads", "hopf.checkpoint_interval_s"};
   return keys;
 }
 

@@ -56,7 +56,7 @@ class FlowShiftedIlu {
           for (int idx = 0; idx < A.nnz_blocks(); ++idx) kept_.block_at(idx) = A.block_at(idx).template cast<float>();
         }
         mg_ = std::make_unique<linalg::ShiftedMultigrid<kNv>>(
-            flow::multigrid_levels(flow, multigrid.max_levels, multigrid.coarsest_cells), multigrid.cycle);
+            flow::multigrid_levels(flow, multigrid), multigrid.cycle);
         mg_->set_operator(kept_);
         mg_->factor(sigma);
         return;

@@ -145,8 +145,8 @@ void shifted_flow_solve(std::size_t n, const flow::FloatBlockMatrix* A2, const d
 }  // namespace
 
 AeroTransfer::AeroTransfer(const AeroelasticSystem& sys, const double* w0, double omega_min, double omega_max,
-                           const TransferOptions& o, const Progress& progress)
-    : sys_(sys), w0_(w0, w0 + sys.size()), opts_(o) {
+                           const TransferOptions& o, const Progress& progress, TransferStore store)
+    : sys_(sys), w0_(w0, w0 + sys.size()), opts_(o), store_(std::move(store)) {
   AEROHOPF_CHECK(o.points >= 2, "the aerodynamic transfer table needs at least 2 frequencies, got {}", o.points);
   AEROHOPF_CHECK(omega_min >= 0.0 && omega_max > omega_min,
                  "the aerodynamic transfer table needs 0 <= omega_min < omega_max, got [{}, {}]", omega_min, omega_max);
@@ -186,9 +186,16 @@ AeroTransfer::AeroTransfer(const AeroelasticSystem& sys, const double* w0, doubl
   table.rel_tol = std::max(opts_.rel_tol, opts_.table_rel_tol);
   Eigen::MatrixXcd Y;
   for (int j = 0; j < N; ++j) {
+    const double omega = nodes_[static_cast<std::size_t>(j)];
     const long before = iterations_;
-    H_.push_back(solve_transfer(nodes_[static_cast<std::size_t>(j)], table, Y));
-    if (progress) progress(j, nodes_[static_cast<std::size_t>(j)], static_cast<int>(iterations_ - before));
+    Eigen::MatrixXcd H;
+    const bool stored = store_.lookup && store_.lookup(omega, H);
+    if (!stored) {
+      H = solve_transfer(omega, table, Y);
+      if (store_.store) store_.store(omega, H);
+    }
+    H_.push_back(std::move(H));
+    if (progress) progress(j, omega, stored ? -1 : static_cast<int>(iterations_ - before));
   }
 }
 
@@ -228,7 +235,11 @@ std::vector<std::function<void(const double*, double*)>> AeroTransfer::exact_pro
 Eigen::MatrixXcd AeroTransfer::evaluate(double omega) const {
   // From the last evaluation's response: AGARD coarse, the refinement's second and third
   // evaluations then start 1e-4 off instead of at zero.
-  return solve_transfer(omega, opts_, last_Y_);
+  Eigen::MatrixXcd H;
+  if (store_.lookup && store_.lookup(omega, H)) return H;  // (flow_response() then starts cold)
+  H = solve_transfer(omega, opts_, last_Y_);
+  if (store_.store) store_.store(omega, H);
+  return H;
 }
 
 Eigen::MatrixXcd AeroTransfer::solve_transfer(double omega, const TransferOptions& o, Eigen::MatrixXcd& Y) const {

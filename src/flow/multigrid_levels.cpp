@@ -1,10 +1,138 @@
 #include "aerohopf/flow/multigrid_levels.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
-#include <algorithm>
-
 namespace aerohopf::flow {
+
+namespace {
+
+/// A symmetric weighted graph on the cells of a level: row i's neighbours and their coupling
+/// strengths (the area of the faces between them).
+struct Graph {
+  std::vector<int> ptr{0};
+  std::vector<int> nbr;
+  std::vector<double> strength;
+  int rows() const { return static_cast<int>(ptr.size()) - 1; }
+};
+
+/// The face-neighbour graph of the fine cells within each block, weighted by face area.
+Graph face_graph(const EulerSystem& sys) {
+  Graph g;
+  const auto& blocks = sys.grid().blocks;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const grid::BlockMetrics& m = sys.geometry()[b].metrics;
+    const grid::Ijk n = m.n_cells;
+    const int offset = g.rows();
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) {
+          const grid::Ijk c{i, j, k};
+          for (int d = 0; d < 3; ++d)
+            for (int side = 0; side < 2; ++side) {
+              grid::Ijk o = c;
+              o[d] += side == 0 ? -1 : 1;
+              if (o[d] < 0 || o[d] >= n[d]) continue;
+              grid::Ijk f = c;
+              f[d] += side;  // the face between c and o
+              const Vec3& s = m.area(d, f);
+              g.nbr.push_back(offset + static_cast<int>(m.cell_index(o[0], o[1], o[2])));
+              g.strength.push_back(std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]));
+            }
+          g.ptr.push_back(static_cast<int>(g.nbr.size()));
+        }
+  }
+  return g;
+}
+
+/// One pass of pairwise aggregation: each cell not yet taken, in order, is paired with its
+/// strongest neighbour not yet taken if that coupling is at least a quarter of its strongest
+/// one (else it stays alone). Returns the pairs' numbering and their graph (strengths summed).
+std::pair<std::vector<int>, Graph> pair_cells(const Graph& g) {
+  constexpr double kStrong = 0.25;
+  const int n = g.rows();
+  std::vector<int> pair(static_cast<std::size_t>(n), -1);
+  int n_pairs = 0;
+  for (int i = 0; i < n; ++i) {
+    if (pair[i] >= 0) continue;
+    double strongest = 0.0, best_strength = 0.0;
+    int best = -1;
+    for (int e = g.ptr[i]; e < g.ptr[i + 1]; ++e) {
+      strongest = std::max(strongest, g.strength[e]);
+      if (pair[g.nbr[e]] < 0 && g.nbr[e] != i && g.strength[e] > best_strength) {
+        best_strength = g.strength[e];
+        best = g.nbr[e];
+      }
+    }
+    pair[i] = n_pairs;
+    if (best >= 0 && best_strength >= kStrong * strongest) pair[best] = n_pairs;
+    ++n_pairs;
+  }
+  // The graph of the pairs: members grouped by pair, neighbours merged through a marker.
+  std::vector<int> start(static_cast<std::size_t>(n_pairs) + 1, 0), members(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) ++start[pair[i] + 1];
+  for (int p = 0; p < n_pairs; ++p) start[p + 1] += start[p];
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int i = 0; i < n; ++i) members[fill[pair[i]]++] = i;
+  }
+  Graph c;
+  c.ptr.reserve(static_cast<std::size_t>(n_pairs) + 1);
+  std::vector<int> slot(static_cast<std::size_t>(n_pairs), -1);
+  for (int p = 0; p < n_pairs; ++p) {
+    const int row_begin = static_cast<int>(c.nbr.size());
+    for (int m = start[p]; m < start[p + 1]; ++m) {
+      const int i = members[m];
+      for (int e = g.ptr[i]; e < g.ptr[i + 1]; ++e) {
+        const int q = pair[g.nbr[e]];
+        if (q == p) continue;
+        if (slot[q] < row_begin) {
+          slot[q] = static_cast<int>(c.nbr.size());
+          c.nbr.push_back(q);
+          c.strength.push_back(0.0);
+        }
+        c.strength[slot[q]] += g.strength[e];
+      }
+    }
+    c.ptr.push_back(static_cast<int>(c.nbr.size()));
+  }
+  return {std::move(pair), std::move(c)};
+}
+
+/// Volume-share weights of an aggregation whose numbering is set; returns the coarse volumes.
+std::vector<double> set_volume_weights(linalg::Aggregation& agg, const std::vector<double>& volume) {
+  std::vector<double> coarse_volume(static_cast<std::size_t>(agg.n_coarse), 0.0);
+  for (std::size_t c = 0; c < agg.coarse.size(); ++c) coarse_volume[agg.coarse[c]] += volume[c];
+  agg.weight.resize(agg.coarse.size());
+  for (std::size_t c = 0; c < agg.coarse.size(); ++c) agg.weight[c] = volume[c] / coarse_volume[agg.coarse[c]];
+  return coarse_volume;
+}
+
+std::vector<linalg::Aggregation> pairwise_levels(const EulerSystem& sys, int max_levels, int coarsest_cells) {
+  constexpr int kPasses = 3;  // up to 8 cells per aggregate, as 2 x 2 x 2
+  std::vector<linalg::Aggregation> levels;
+  std::vector<double> volume(sys.n_cells());
+  for (std::size_t c = 0; c < sys.n_cells(); ++c) volume[c] = sys.volume(c);
+  Graph g = face_graph(sys);
+  while (static_cast<int>(levels.size()) < max_levels && g.rows() > coarsest_cells) {
+    linalg::Aggregation agg;
+    agg.coarse.resize(static_cast<std::size_t>(g.rows()));
+    for (int i = 0; i < g.rows(); ++i) agg.coarse[i] = i;
+    for (int pass = 0; pass < kPasses; ++pass) {
+      auto [pair, next] = pair_cells(g);
+      for (int& c : agg.coarse) c = pair[c];
+      g = std::move(next);
+    }
+    agg.n_coarse = g.rows();
+    if (1.5 * agg.n_coarse > static_cast<double>(agg.coarse.size())) break;
+    volume = set_volume_weights(agg, volume);
+    levels.push_back(std::move(agg));
+  }
+  return levels;
+}
+
+}  // namespace
 
 MultigridSettings read_multigrid_settings(const Section& s, const char* key, const MultigridSettings& defaults) {
   MultigridSettings m = defaults;
@@ -17,10 +145,16 @@ MultigridSettings read_multigrid_settings(const Section& s, const char* key, con
   m.cycle.smoothing = s.get_int("multigrid_smoothing", m.cycle.smoothing, 1, 10);
   m.cycle.correction_scale = s.get_double("multigrid_correction", m.cycle.correction_scale, 0.1, 4.0);
   m.cycle.cycle_index = s.get_int("multigrid_cycle", m.cycle.cycle_index, 1, 2);
+  const bool structured = m.coarsening == MultigridSettings::Coarsening::Structured;
+  m.coarsening = s.get_choice("multigrid_coarsening", structured ? "structured" : "pairwise", {"pairwise", "structured"}) == "structured"
+                     ? MultigridSettings::Coarsening::Structured
+                     : MultigridSettings::Coarsening::Pairwise;
   return m;
 }
 
-std::vector<linalg::Aggregation> multigrid_levels(const EulerSystem& sys, int max_levels, int coarsest_cells) {
+std::vector<linalg::Aggregation> multigrid_levels(const EulerSystem& sys, int max_levels, int coarsest_cells,
+                                                  MultigridSettings::Coarsening how) {
+  if (how == MultigridSettings::Coarsening::Pairwise) return pairwise_levels(sys, max_levels, coarsest_cells);
   std::vector<linalg::Aggregation> levels;
   const auto& blocks = sys.grid().blocks;
   std::vector<grid::Ijk> dims;
@@ -55,12 +189,8 @@ std::vector<linalg::Aggregation> multigrid_levels(const EulerSystem& sys, int ma
       coarse_offset += nc[0] * nc[1] * nc[2];
     }
     agg.n_coarse = coarse_offset;
-    std::vector<double> coarse_volume(static_cast<std::size_t>(coarse_offset), 0.0);
-    for (std::size_t c = 0; c < agg.coarse.size(); ++c) coarse_volume[agg.coarse[c]] += volume[c];
-    agg.weight.resize(agg.coarse.size());
-    for (std::size_t c = 0; c < agg.coarse.size(); ++c) agg.weight[c] = volume[c] / coarse_volume[agg.coarse[c]];
+    volume = set_volume_weights(agg, volume);
     levels.push_back(std::move(agg));
-    volume.swap(coarse_volume);
     dims.swap(coarse_dims);
     cells = coarse_offset;
   }

@@ -161,7 +161,7 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
   if constexpr (std::is_same_v<T, float>) {
     if (opts.multigrid.on && !keep_a1)
       mg = std::make_unique<linalg::AggregationMultigrid<kNumVars>>(
-          multigrid_levels(sys, opts.multigrid.max_levels, opts.multigrid.coarsest_cells), opts.multigrid.cycle);
+          multigrid_levels(sys, opts.multigrid), opts.multigrid.cycle);
   }
   sundials::Context ctx;
   sundials::KrylovOptions ko;

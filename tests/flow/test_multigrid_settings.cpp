@@ -38,6 +38,13 @@ TEST(MultigridSettings, AbsentKeyKeepsTheDefaultsChoiceAndCycle) {
   EXPECT_FALSE(read("[hopf]\n", MultigridSettings::off()).on);
 }
 
+TEST(MultigridSettings, CoarseningIsPairwiseUnlessStructuredIsAsked) {
+  EXPECT_EQ(read("[hopf]\n", MultigridSettings::shifted()).coarsening, MultigridSettings::Coarsening::Pairwise);
+  EXPECT_EQ(read("[hopf]\nmultigrid_coarsening = \"structured\"\n", MultigridSettings::shifted()).coarsening,
+            MultigridSettings::Coarsening::Structured);
+  EXPECT_THROW(read("[hopf]\nmultigrid_coarsening = \"amg\"\n", MultigridSettings::shifted()), Error);
+}
+
 TEST(MultigridSettings, UnknownChoiceNamesTheKey) {
   try {
     read("[hopf]\nflow_preconditioner = \"amg\"\n", MultigridSettings::off());

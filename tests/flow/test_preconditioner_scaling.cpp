@@ -57,9 +57,10 @@ Counts newton_gmres(int factor, bool multigrid) {
 }  // namespace
 
 TEST(PreconditionerScaling, MultigridGmresPerNewtonStepGrowsLessThanHalfAsFastAsIluOnNestedGrids) {
-  // Measured (M 0.96 from the free stream): multigrid 10.0 and 15.6 GMRES iterations per Newton
-  // step, block ILU(0) 20.2 and 67.8. The multigrid's growth, 1.56, is above the 1.3 that issue
-  // 25 asks for (docs/performance.md says where it comes from); the bound here is what it holds.
+  // Measured (M 0.96 from the free stream): multigrid 10.0 and 16.0 GMRES iterations per Newton
+  // step (15.6 with the structured 2 x 2 x 2 levels), block ILU(0) 20.2 and 67.8. The multigrid's
+  // growth, 1.60, is above the 1.3 that issue 25 asks for (docs/performance.md says where it comes
+  // from); the bound here is what it holds.
   const Counts coarse = newton_gmres(1, true), fine = newton_gmres(2, true);
   ASSERT_TRUE(coarse.converged && fine.converged);
   ASSERT_GE(coarse.steps, 2);

@@ -192,10 +192,11 @@ TEST(SteadyVerification, ARestartAtANewMachNumberConvergesOnceShiftedToItsFreeSt
   // The converged flow restarted at M 0.56. Unshifted, the old free stream's uniform offset is
   // all but in the second-order operator's null space: with block ILU alone GMRES makes no
   // progress, and the solve stops as stalled after stall_steps (3) such steps, not at max_steps
-  // (40). With the multigrid, whose coarse levels carry part of that smooth offset, it takes
-  // more than twice the shifted restart's steps whether it ends converged or stalled (21 steps
-  // converged with ILU(0) smoothing, 30 stalled with D-ILU smoothing). Shifted, it converges as
-  // Newton does, two orders a step (the GMRES tolerance).
+  // (40). The multigrid's coarse levels carry that smooth offset: its first GMRES solve drops
+  // the residual 250-fold (measured 0.004; ILU alone 0.98), and the restart converges (9 steps
+  // with the pairwise levels; with the structured 2 x 2 x 2 ones 21 converged with ILU(0)
+  // smoothing and 30 stalled with D-ILU). Shifted, it converges as Newton does, two orders a
+  // step (the GMRES tolerance).
   const Restart plain = restart_at_new_mach(*s.sys, s.w, false, s.res.residual, 1, 0, false);
   const Restart plain_mg = restart_at_new_mach(*s.sys, s.w, false, s.res.residual);
   const Restart shifted = restart_at_new_mach(*s.sys, s.w, true, s.res.residual);
@@ -204,7 +205,9 @@ TEST(SteadyVerification, ARestartAtANewMachNumberConvergesOnceShiftedToItsFreeSt
               plain.first_drop, plain.res.steps, plain.res.converged ? "converged" : plain.res.message.c_str(),
               plain_mg.first_drop, plain_mg.res.steps, plain_mg.res.converged ? "converged" : plain_mg.res.message.c_str(),
               shifted.first_drop, shifted.res.steps, shifted.res.converged ? "converged" : shifted.res.message.c_str());
-  EXPECT_GT(plain_mg.res.steps, 2 * shifted.res.steps);
+  EXPECT_TRUE(plain_mg.res.converged) << plain_mg.res.message;
+  EXPECT_LT(plain_mg.first_drop, 0.05);
+  EXPECT_GT(plain_mg.res.steps, shifted.res.steps);
   EXPECT_GT(plain.first_drop, 0.9);
   EXPECT_FALSE(plain.res.converged);
   EXPECT_NE(plain.res.message.find("stalled"), std::string::npos) << plain.res.message;

@@ -61,6 +61,14 @@ struct TransferOptions {
   int threads = 2;
 };
 
+/// Where H(i omega) from flow solves is kept between runs (a checkpoint): `lookup` fills H and
+/// returns true when it holds the frequency (exactly this omega), `store` is handed every H that
+/// flow solves gave. Either may be empty.
+struct TransferStore {
+  std::function<bool(double omega, Eigen::MatrixXcd& H)> lookup;
+  std::function<void(double omega, const Eigen::MatrixXcd& H)> store;
+};
+
 /// H(i omega) of the system at the equilibrium w0, tabulated and interpolated (barycentric
 /// Chebyshev), plus the flow response to a structural motion. Keeps the flow Jacobian of the
 /// table's order (the operator) in float while it lives.
@@ -69,8 +77,11 @@ class AeroTransfer {
   using Progress = std::function<void(int point, double omega, int gmres_iterations)>;
   /// Views `sys` (which must outlive this object). omega_min = 0 starts the table at
   /// 0.01 omega_max. Throws aerohopf::Error if a flow solve fails.
+  /// With a `store`, each frequency it holds is taken from it instead of solved (its progress
+  /// report gives -1 GMRES iterations), and each one solved is handed to it; evaluate() does the
+  /// same.
   AeroTransfer(const AeroelasticSystem& sys, const double* w0, double omega_min, double omega_max,
-               const TransferOptions& o = {}, const Progress& progress = {});
+               const TransferOptions& o = {}, const Progress& progress = {}, TransferStore store = {});
   ~AeroTransfer();
   AeroTransfer(AeroTransfer&&) noexcept;
 
@@ -116,6 +127,7 @@ class AeroTransfer {
   std::vector<Eigen::MatrixXcd> H_;
   mutable Eigen::MatrixXcd last_Y_;  ///< the last evaluate()'s flow response (empty: none)
   mutable std::unique_ptr<detail::FlowShiftedIlu> pre_;  ///< the last frequency's preconditioner
+  TransferStore store_;
   mutable long iterations_ = 0;
   mutable int solves_ = 0;
 };

@@ -1,8 +1,11 @@
 #pragma once
-// The coarse levels of the flow Jacobian's multigrid preconditioner (linalg/multigrid.hpp):
-// each block's cells agglomerated 2 x 2 x 2 (an odd count leaves one aggregate of 3 along
-// that index; an index with one cell is not coarsened), level after level, with each cell's
-// volume share as its restriction weight.
+// The coarse levels of the flow Jacobian's multigrid preconditioner (linalg/multigrid.hpp),
+// level after level, with each cell's volume share as its restriction weight. Two coarsenings:
+// - structured: each block's cells agglomerated 2 x 2 x 2 (an odd count leaves one aggregate of
+//   3 along that index; an index with one cell is not coarsened);
+// - pairwise: three passes of pairing each cell with the neighbour across its largest face
+//   (in its block), which agglomerates stretched cells along their short direction only
+//   (semi-coarsening where the grid is anisotropic, about 2 x 2 x 2 where it is not).
 #include <vector>
 
 #include "aerohopf/core/case_file.hpp"
@@ -14,7 +17,9 @@ namespace aerohopf::flow {
 /// The multigrid preconditioner's settings, shared by the steady solver, the Hopf solver's
 /// shifted solves, the p-k table and the transients' Newton iterations.
 struct MultigridSettings {
+  enum class Coarsening { Structured, Pairwise };
   bool on = true;            ///< false: block ILU alone
+  Coarsening coarsening = Coarsening::Pairwise;
   /// On grids of fewer cells, block ILU alone all the same ("auto": kAutoMinCells).
   int min_cells = 0;
   int max_levels = 10;       ///< at most this many coarse levels ...
@@ -44,12 +49,17 @@ struct MultigridSettings {
 
 /// Reads `key` ("multigrid" | "ilu" | "auto": the cycle from kAutoMinCells cells on; the default
 /// is the choice `defaults` stands for), multigrid_levels, multigrid_coarsest, multigrid_smoothing,
-/// multigrid_correction and multigrid_cycle.
+/// multigrid_correction, multigrid_cycle and multigrid_coarsening ("pairwise" | "structured").
 /// Absent keys keep the values of `defaults`.
 MultigridSettings read_multigrid_settings(const Section& s, const char* key, const MultigridSettings& defaults);
 
 /// Up to max_levels coarsenings, stopping at the first level of at most coarsest_cells cells
-/// or when no block can be coarsened further.
-std::vector<linalg::Aggregation> multigrid_levels(const EulerSystem& sys, int max_levels, int coarsest_cells);
+/// or when a level no longer coarsens (fewer than 1/1.5 of the cells removed).
+std::vector<linalg::Aggregation> multigrid_levels(const EulerSystem& sys, int max_levels, int coarsest_cells,
+                                                  MultigridSettings::Coarsening how = MultigridSettings::Coarsening::Structured);
+/// The same with the settings' levels, coarsest level and coarsening.
+inline std::vector<linalg::Aggregation> multigrid_levels(const EulerSystem& sys, const MultigridSettings& m) {
+  return multigrid_levels(sys, m.max_levels, m.coarsest_cells, m.coarsening);
+}
 
 }  // namespace aerohopf::flow

@@ -34,7 +34,7 @@ struct SteadyOptions {
   /// The default stays 0: a solve ends anywhere in the last step's two orders, and with ILU(1)
   /// the Isogai slab's equilibrium ended above the reduced Hopf form's 1e-8 (inf-norm 6.4e-7).
   int preconditioner_fill = 0;
-  /// The preconditioner: aggregation multigrid (a V-cycle over the 2 x 2 x 2 agglomerated grids,
+  /// The preconditioner: aggregation multigrid (a V-cycle over agglomerated grids, pairwise by default,
   /// block ILU smoothing, flow/multigrid_levels.hpp) or block ILU alone (multigrid.on false).
   MultigridSettings multigrid;
   int krylov_restart = 30;       ///< GMRES(m): m + 1 Krylov vectors dominate the memory
