@@ -85,6 +85,7 @@ PointCheckpoint::PointCheckpoint(const std::string& dir, nlohmann::json identity
       read_finite(in, v->data(), n, state, "start vector");
     }
     start_info_ = st["info"];
+    start_size_ = n;
   }
   if (j.contains("transfer")) {
     const nlohmann::json& t = j["transfer"];
@@ -155,18 +156,20 @@ void PointCheckpoint::save_start(const stability::HopfGuess& g, const nlohmann::
           o.write(reinterpret_cast<const char*>(v->data()), static_cast<std::streamsize>(v->size() * sizeof(double)));
       },
       true);
-  start_.P1 = g.P1;
-  start_.P2 = g.P2;
-  start_.q = g.q;
+  start_ = {};  // the vectors are in the file: no copy is held through the Hopf solve
   start_.mu = g.mu;
   start_.omega = g.omega;
+  start_size_ = g.P1.size();
   start_info_ = info;
   write_head();
 }
 
 stability::HopfGuess PointCheckpoint::take_start(std::vector<double> w0, nlohmann::json& info) {
+  AEROHOPF_CHECK(start_.P1.size() == start_size_, "the hopf checkpoint's start was handed over already");
   stability::HopfGuess g = std::move(start_);
   start_ = {};
+  start_.mu = g.mu;
+  start_.omega = g.omega;
   g.w = std::move(w0);
   info = start_info_;
   return g;
@@ -189,7 +192,7 @@ void PointCheckpoint::write_head() const {
   }
   j["transfer"] = t;
   if (has_start())
-    j["start"] = {{"mu", start_.mu}, {"omega", start_.omega}, {"size", start_.P1.size()}, {"info", start_info_},
+    j["start"] = {{"mu", start_.mu}, {"omega", start_.omega}, {"size", start_size_}, {"info", start_info_},
                   {"state", "start.bin"}};
   make_directories(dir_);
   write_text_atomically(dir_ + "/point.json", j.dump(1));

@@ -50,7 +50,7 @@ class PointCheckpoint {
   /// The eigen start's result (its guess but the state, which is the steady flow's, and its
   /// `start` entry of hopf.json), once it is done: a resume then goes straight to the Hopf solve.
   void save_start(const stability::HopfGuess& g, const nlohmann::json& info);
-  bool has_start() const { return !start_.P1.empty(); }
+  bool has_start() const { return start_size_ > 0; }
   /// Hands over the saved start on the state w0; `info` gets its hopf.json entry.
   stability::HopfGuess take_start(std::vector<double> w0, nlohmann::json& info);
 
@@ -61,7 +61,8 @@ class PointCheckpoint {
   Steady steady_;
   std::map<double, Eigen::MatrixXcd> transfer_;
   int reused_ = 0;
-  stability::HopfGuess start_;  ///< w unused
+  stability::HopfGuess start_;  ///< read on resume (w unused); no vectors once saved or taken
+  std::size_t start_size_ = 0;  ///< the start's unknowns (0: no start)
   nlohmann::json start_info_;
 };
 
