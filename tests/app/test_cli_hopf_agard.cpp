@@ -130,6 +130,25 @@ TEST(CliHopfAgard, TinyGridHopfPointResumesFromItsCheckpoint) {
   EXPECT_GE(after_table["resumed"]["transfer_from_checkpoint"].get<int>(), 2);
   EXPECT_NE(out.find("from the checkpoint ("), std::string::npos) << out;
 
+  // A checkpoint of another problem, a garbage head and a cut state file: one line naming the file
+  // and exit code 2, before anything is computed or removed.
+  const std::string d = scratch_dir("cli_hopf_resume_bad");
+  const auto copy_checkpoint = [&] {
+    ASSERT_EQ(std::system(("rm -rf " + d + "/checkpoint && cp -r " + a + "/checkpoint " + d + "/").c_str()), 0);
+  };
+  copy_checkpoint();
+  EXPECT_EQ(run_cli("hopf " + kCase + " --set flow.flux=\"roe\" --out " + d + " --resume", &out), 2) << out;
+  EXPECT_NE(out.find("point.json: the checkpoint is of another problem: flow.flux"), std::string::npos) << out;
+  aerohopf::testing::write_file(d + "/checkpoint/point.json", "{\"problem\": ");
+  EXPECT_EQ(run_cli("hopf " + kCase + " --out " + d + " --resume", &out), 2) << out;
+  EXPECT_NE(out.find("point.json: the hopf checkpoint is not valid JSON"), std::string::npos) << out;
+  copy_checkpoint();
+  const std::string state = aerohopf::testing::read_file(d + "/checkpoint/steady.bin");
+  aerohopf::testing::write_file(d + "/checkpoint/steady.bin", state.substr(0, state.size() / 2));
+  EXPECT_EQ(run_cli("hopf " + kCase + " --out " + d + " --resume", &out), 2) << out;
+  EXPECT_NE(out.find("steady.bin: the hopf checkpoint's steady flow has"), std::string::npos) << out;
+  EXPECT_TRUE(std::ifstream(d + "/checkpoint/start.bin").good());  // nothing removed
+
   std::printf("[ AGARD  ] tiny: mu %.12g omega %.12g; resumed after a kill in the steady solve %.12g, %.12g; in the "
               "p-k table (%d frequencies kept) %.12g, %.12g\n",
               first["mu"].get<double>(), first["omega"].get<double>(), after_steady["mu"].get<double>(),
