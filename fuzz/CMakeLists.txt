@@ -27,6 +27,12 @@ aerohopf_fuzz_target(fuzz_trace_checkpoint aerohopf::grid)
 target_sources(fuzz_trace_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/src/app/trace_checkpoint.cpp)
 target_include_directories(fuzz_trace_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/src/app)
 
+# The flutter point's checkpoint reader (src/app/point_checkpoint.cpp), with the trace's identity checks.
+aerohopf_fuzz_target(fuzz_hopf_checkpoint aerohopf::grid)
+target_sources(fuzz_hopf_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/src/app/point_checkpoint.cpp
+                                            ${PROJECT_SOURCE_DIR}/src/app/trace_checkpoint.cpp)
+target_include_directories(fuzz_hopf_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/src/app)
+
 # The Plot3D and boundary-file seeds of fuzz/corpus/ (not part of aerohopf_fuzz; see make_seeds.cpp).
 add_executable(fuzz_make_seeds make_seeds.cpp)
 target_link_libraries(fuzz_make_seeds PRIVATE aerohopf::grid)
