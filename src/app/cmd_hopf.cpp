@@ -573,7 +573,9 @@ PointCheckpoint start_point(const std::string& out, bool resume, const nlohmann:
   std::vector<std::string> earlier;
   for (const std::string& f : hopf_results())
     if (!ck.has_start() || f.rfind("sweep", 0) != 0) earlier.push_back(f);
-  if (!resume) earlier.emplace_back("checkpoint");
+  // Its own files only: a trace's checkpoint in the same folder (checkpoint/trace.json) stays.
+  if (!resume)
+    for (const char* f : {"checkpoint/point.json", "checkpoint/steady.bin", "checkpoint/start.bin"}) earlier.emplace_back(f);
   start_results(out, earlier);
   return ck;
 }
