@@ -13,12 +13,8 @@ namespace aerohopf::app {
 std::vector<double> checkpointed_steady(const coupling::AeroelasticSystem& sys, const flow::SteadyOptions& sopts,
                                         PointCheckpoint& ck, double interval_s, double& before_s) {
   Stopwatch clock;
-  const PointCheckpoint::Steady saved = [&] {
-    PointCheckpoint::Steady s = ck.steady();
-    s.wf.clear();
-    return s;
-  }();
   std::vector<double> wf = ck.take_steady_flow();
+  const PointCheckpoint::Steady saved = ck.steady();  // its scalars (the flow is handed over, not copied)
   if (!wf.empty() && saved.converged) {
     spdlog::info("steady flow at M = {:.6g}: from the checkpoint ({:.1f} s when it was solved)",
                  sys.flow().options().mach, saved.elapsed_s);
