@@ -74,30 +74,33 @@ void shifted_flow_solve(std::size_t n, const flow::FloatBlockMatrix* A2, const d
     ko.rel_tol = o.rel_tol;
     if (o.float_basis) ko.method = sundials::KrylovOptions::Method::FloatGmres;
     sundials::KrylovSolver gmres(ctx, static_cast<sundials::index>(2 * n), ko);
-    std::vector<double> b(2 * n), x(2 * n), r(2 * n), dx(2 * n);
+    // The right-hand side b lives in r for the first solves and in dx for each refinement's
+    // residual (rhs() forms it again): three vectors of 2n, not four.
+    std::vector<double> x(2 * n), r(2 * n), dx(2 * n);
     long done = 0;
     for (Eigen::Index c = first; c < cols; c += stride) {
-      rhs(c, b.data(), b.data() + n);
+      rhs(c, r.data(), r.data() + n);
+      const double bn = norm(r);
       for (std::size_t i = 0; i < n; ++i) {
         const Complex g = warm ? Y(static_cast<Eigen::Index>(i), c) : Complex(0.0, 0.0);
         x[i] = g.real();
         x[n + i] = g.imag();
       }
-      sundials::KrylovResult kr = gmres.solve(apply, precond, b.data(), x.data());
+      sundials::KrylovResult kr = gmres.solve(apply, precond, r.data(), x.data());
       int its = kr.iterations;
       // Restarting from the current x (the true residual) refines a solve whose estimate drifted.
       for (int refine = 0; refine < 3 && !kr.converged && kr.initial_residual > 0.0; ++refine) {
         const double before = kr.final_residual;
-        kr = gmres.solve(apply, precond, b.data(), x.data());
+        kr = gmres.solve(apply, precond, r.data(), x.data());
         its += kr.iterations;
         if (!(kr.final_residual < 0.5 * before)) break;
       }
-      const double bn = norm(b);
       constexpr int kCorrections = 3;
       for (int pass = 0; pass <= kCorrections && kr.converged && bn > 0.0; ++pass) {
+        rhs(c, dx.data(), dx.data() + n);
         product(x.data(), r.data());
         add_shift(x.data(), r.data());
-        for (std::size_t i = 0; i < 2 * n; ++i) r[i] = b[i] - r[i];
+        for (std::size_t i = 0; i < 2 * n; ++i) r[i] = dx[i] - r[i];
         const double rn = norm(r);
         if (rn <= o.rel_tol * bn) break;
         if (pass == kCorrections)

@@ -27,6 +27,8 @@ SteadyOptions read_steady_options(const Section& s) {
   o.preconditioner_fill = s.get_int("preconditioner_fill", o.preconditioner_fill, 0, 3);
   o.multigrid = read_multigrid_settings(s, "preconditioner", o.multigrid);
   o.krylov_restart = s.get_int("krylov_restart", o.krylov_restart, 2, 1000);
+  const std::string basis = s.get_choice("krylov_basis", "auto", {"auto", "float", "double"});
+  o.float_basis_cells = basis == "float" ? 0 : basis == "double" ? SteadyOptions::kNever : SteadyOptions::kFloatBasisCells;
   o.single_precision_preconditioner =
       s.get_choice("preconditioner_precision", "single", {"single", "double"}) == "single";
   o.krylov_max_iters = s.get_int("krylov_max_iters", o.krylov_max_iters, 1, 100000);
@@ -168,6 +170,7 @@ SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const Ste
   ko.restart = opts.krylov_restart;
   ko.max_iters = opts.krylov_max_iters;
   ko.rel_tol = opts.krylov_tol;
+  if (sys.n_cells() >= opts.float_basis_cells) ko.method = sundials::KrylovOptions::Method::FloatGmres;
   sundials::KrylovSolver gmres(ctx, static_cast<sundials::index>(n), ko);
 
   SteadyResult res;

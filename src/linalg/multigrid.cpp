@@ -125,8 +125,10 @@ void AggregationMultigrid<B>::factor(const Matrix& fine) {
                                           aggregations_[static_cast<std::size_t>(l - 1)]);
     const Matrix& a = l == 0 ? fine : lv->own;
     const std::size_t n = static_cast<std::size_t>(B) * static_cast<std::size_t>(a.block_rows());
-    lv->r.resize(n);
-    lv->z.resize(n);
+    // Level 0's right-hand side and solution are the caller's (its r is allocated by an in-place
+    // solve, for a copy of the input).
+    lv->r.resize(l == 0 ? 0 : n);
+    lv->z.resize(l == 0 ? 0 : n);
     lv->d.resize(n);
     lv->is_direct = l == nl - 1 && l > 0 && a.rows() <= opts_.direct_rows;
     if (lv->is_direct) lv->direct.factor(a.to_sparse());
@@ -170,8 +172,9 @@ void AggregationMultigrid<B>::cycle(int l, const double* r, double* z) const {
 template <int B>
 void AggregationMultigrid<B>::solve(const double* r, double* z) const {
   AEROHOPF_ASSERT(fine_ && !levels_.empty() && failed_level_ < 0);
-  if (r == z) {  // the cycle reads r after writing z: work from a copy (level 0's r is free)
+  if (r == z) {  // the cycle reads r after writing z: work from a copy
     auto& copy = levels_[0]->r;
+    copy.resize(levels_[0]->d.size());
     std::copy(r, r + copy.size(), copy.begin());
     r = copy.data();
   }
@@ -365,10 +368,12 @@ void ShiftedMultigrid<B>::solve(const double* r_re, const double* r_im, double* 
     }
   }
   if (!work) {
+    // Level 0's right-hand side and solution are the caller's: only its defect is allocated.
     work = std::make_unique<Work>();
-    for (const auto& lv : levels_) {
-      for (auto* v : {&work->r_re, &work->r_im, &work->z_re, &work->z_im, &work->d_re, &work->d_im})
-        v->emplace_back(lv->n);
+    for (std::size_t l = 0; l < levels_.size(); ++l) {
+      const std::size_t n = levels_[l]->n;
+      for (auto* v : {&work->r_re, &work->r_im, &work->z_re, &work->z_im}) v->emplace_back(l == 0 ? 0 : n);
+      for (auto* v : {&work->d_re, &work->d_im}) v->emplace_back(n);
     }
   }
   cycle(0, r_re, r_im, z_re, z_im, *work);

@@ -112,7 +112,7 @@ KrylovSolver::KrylovSolver(Context& ctx, index n, KrylovOptions options) : n_(n)
   if (!(options.rel_tol > 0.0 && options.rel_tol < 1.0)) {
     fail("KrylovSolver: rel_tol = {} must lie in (0, 1)", options.rel_tol);
   }
-  template_ = make_serial(ctx, n);
+  template_ = make_view(ctx, nullptr, n);  // a shape only: the clones own their data
   x_view_ = make_view(ctx, nullptr, n);
   b_view_ = make_view(ctx, nullptr, n);
   work_.assign(static_cast<std::size_t>(n), 0.0);

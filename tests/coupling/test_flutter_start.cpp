@@ -39,7 +39,11 @@ Slab isogai_slab() {
   flow::EulerSystem flow = s.sys->flow();
   std::vector<double> wf(flow.size());
   flow.set_free_stream(wf.data());
-  EXPECT_TRUE(flow::solve_steady(flow, wf, flow::SteadyOptions{}, {}).converged);
+  // 12 orders: the reduced Hopf form checks ||dw/dt||_inf <= 1e-8 at w0, which the wall's small
+  // cells make larger than the rms residual that 10 orders bound.
+  flow::SteadyOptions so;
+  so.drop_orders = 12.0;
+  EXPECT_TRUE(flow::solve_steady(flow, wf, so, {}).converged);
   s.w0 = s.sys->rest_state(&wf);
   s.mu = structure::pitch_plunge_mu(pp);
   return s;

@@ -35,7 +35,11 @@ TEST(PitchPlungeTransient, GrowthRatesChangeSignAcrossTheHopfSpeed) {
   flow::EulerSystem flow = sys.flow();
   std::vector<double> wf(flow.size());
   flow.set_free_stream(wf.data());
-  ASSERT_TRUE(flow::solve_steady(flow, wf, flow::SteadyOptions{}, {}).converged);
+  // 12 orders: the reduced Hopf form checks ||dw/dt||_inf <= 1e-8 at w0, which the wall's small
+  // cells make larger than the rms residual that 10 orders bound.
+  flow::SteadyOptions so;
+  so.drop_orders = 12.0;
+  ASSERT_TRUE(flow::solve_steady(flow, wf, so, {}).converged);
   const std::vector<double> w0 = sys.rest_state(&wf);
   const coupling::AeroelasticDynamics dyn(sys);
   const double mu = structure::pitch_plunge_mu(pp);

@@ -272,3 +272,34 @@ TEST(SteadyVerification, TheIluOneFillPreconditionerConvergesToTheSameFlowInFewe
   EXPECT_LT(ilu1.res.linear_iterations, 0.85 * ilu0.res.linear_iterations);  // tiny: 70 against 91
   EXPECT_LT(kept.res.linear_iterations, ilu0.res.linear_iterations);
 }
+
+TEST(SteadyVerification, ASinglePrecisionKrylovBasisConvergesToTheSameFlow) {
+  // The Newton steps' GMRES basis in float (the default on grids of 10,000 cells or more) and in double, from the free stream on
+  // AGARD tiny at M 0.96: the basis rounds at 6e-8, far below the steps' linear tolerance (1e-2),
+  // so the Newton path is the same step for step and the flows agree to the residual target.
+  FlowOptions o;
+  o.mach = 0.96;
+  const auto run = [&](bool float_basis) {
+    Solved s;
+    s.sys = std::make_unique<EulerSystem>(grid::make_agard_wing(grid::agard_preset("tiny")), o);
+    s.w.resize(s.sys->size());
+    s.sys->set_free_stream(s.w.data());
+    SteadyOptions so;
+    so.float_basis_cells = float_basis ? 0 : SteadyOptions::kNever;
+    s.res = solve_steady(*s.sys, s.w, so);
+    return s;
+  };
+  const Solved f = run(true), d = run(false);
+  ASSERT_TRUE(f.res.converged) << f.res.message;
+  ASSERT_TRUE(d.res.converged) << d.res.message;
+  double diff = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < f.w.size(); ++i) {
+    diff = std::max(diff, std::abs(f.w[i] - d.w[i]));
+    scale = std::max(scale, std::abs(d.w[i]));
+  }
+  std::printf("float basis: %d steps, %d GMRES; double: %d steps, %d GMRES; max |dw| / max |w| = %.2e\n",
+              f.res.steps, f.res.linear_iterations, d.res.steps, d.res.linear_iterations, diff / scale);
+  EXPECT_EQ(f.res.steps, d.res.steps);
+  EXPECT_NEAR(f.res.linear_iterations, d.res.linear_iterations, 0.05 * d.res.linear_iterations + 1);
+  EXPECT_LT(diff / scale, 1e-7);
+}

@@ -43,7 +43,11 @@ struct IsogaiHopf {
     flow::EulerSystem flow = sys.flow();
     std::vector<double> wf(flow.size());
     flow.set_free_stream(wf.data());
-    EXPECT_TRUE(flow::solve_steady(flow, wf, flow::SteadyOptions{}, {}).converged);
+    // 12 orders: the reduced Hopf form checks ||dw/dt||_inf <= 1e-8 at w0, which the wall's small
+    // cells make larger than the rms residual that 10 orders bound.
+    flow::SteadyOptions so;
+    so.drop_orders = 12.0;
+    EXPECT_TRUE(flow::solve_steady(flow, wf, so, {}).converged);
     w0 = sys.rest_state(&wf);
     dyn = std::make_unique<coupling::AeroelasticDynamics>(sys);
     p = {structure::pitch_plunge_mu(structure::isogai_case_a(8.0)), 1.0};

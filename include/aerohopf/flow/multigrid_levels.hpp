@@ -23,7 +23,11 @@ struct MultigridSettings {
   /// On grids of fewer cells, block ILU alone all the same ("auto": kAutoMinCells).
   int min_cells = 0;
   int max_levels = 10;       ///< at most this many coarse levels ...
-  int coarsest_cells = 2000; ///< ... down to the first with at most this many cells
+  /// ... down to the first with at most this many cells. The coarsest level is factored directly
+  /// (complex for the shifted solves), and its coarse operator is nearly dense: AGARD coarse's
+  /// level of 372 cells took 90 MB and most of each p-k frequency's set-up, one of 47 cells
+  /// neither, with the same GMRES iterations.
+  int coarsest_cells = 200;
   /// Two ILU steps before and after each coarse correction, the correction scaled by 1.5 (the
   /// agglomerated operator under-represents the fine grid's dissipation), a V-cycle.
   linalg::MultigridOptions cycle{2, 20000, 1.5, 1};

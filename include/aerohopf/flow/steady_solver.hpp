@@ -38,6 +38,15 @@ struct SteadyOptions {
   /// block ILU smoothing, flow/multigrid_levels.hpp) or block ILU alone (multigrid.on false).
   MultigridSettings multigrid;
   int krylov_restart = 30;       ///< GMRES(m): m + 1 Krylov vectors dominate the memory
+  /// The Krylov basis in single precision (sundials/float_gmres.hpp), half the memory of those
+  /// m + 1 vectors, on grids of at least this many cells ("auto": kFloatBasisCells; "float": 0;
+  /// "double": never). The Newton step's linear tolerance (krylov_tol, 1e-2) is far above float's
+  /// rounding, and the residual that decides convergence is evaluated in double: the Newton path
+  /// is the same, the iterate it stops at moves within the last step's reduction. Small grids,
+  /// where memory is no concern, keep the double basis and its reproducible last digits.
+  std::size_t float_basis_cells = kFloatBasisCells;
+  static constexpr std::size_t kFloatBasisCells = 10000;
+  static constexpr std::size_t kNever = static_cast<std::size_t>(-1);
   bool single_precision_preconditioner = true;  ///< float block ILU: half the memory of double
   int krylov_max_iters = 120;
   double krylov_tol = 1e-2;      ///< relative GMRES tolerance per step

@@ -64,7 +64,7 @@ class KrylovSolver {
 
   index n_;
   KrylovOptions options_;
-  NVectorPtr template_;  // shape for SUNDIALS' internal clones
+  NVectorPtr template_;  // shape (no data) for SUNDIALS' internal clones
   NVectorPtr x_view_, b_view_;
   std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinSolDeleter> solver_;
   std::vector<double> work_;
