@@ -14,6 +14,7 @@
 #include "aerohopf/coupling/flutter_start.hpp"
 #include "aerohopf/flow/steady_solver.hpp"
 #include "aerohopf/grid/generators.hpp"
+#include "coupling/reduced_form_equilibrium.hpp"
 
 using namespace aerohopf;
 
@@ -36,14 +37,8 @@ Slab isogai_slab() {
   Slab s;
   s.sys = std::make_unique<coupling::AeroelasticSystem>(
       coupling::make_pitch_plunge_system(grid::make_aerofoil_slab(gp), fo, pp, gp.span_width));
-  flow::EulerSystem flow = s.sys->flow();
-  std::vector<double> wf(flow.size());
-  flow.set_free_stream(wf.data());
-  // 12 orders: the reduced Hopf form checks ||dw/dt||_inf <= 1e-8 at w0, which the wall's small
-  // cells make larger than the rms residual that 10 orders bound.
-  flow::SteadyOptions so;
-  so.drop_orders = 12.0;
-  EXPECT_TRUE(flow::solve_steady(flow, wf, so, {}).converged);
+  std::vector<double> wf;
+  EXPECT_TRUE(aerohopf::testing::steady_for_reduced_form(*s.sys, wf).converged);
   s.w0 = s.sys->rest_state(&wf);
   s.mu = structure::pitch_plunge_mu(pp);
   return s;

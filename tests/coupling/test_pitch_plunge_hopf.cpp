@@ -12,6 +12,7 @@
 #include "aerohopf/flow/steady_solver.hpp"
 #include "aerohopf/grid/generators.hpp"
 #include "aerohopf/stability/hopf_bracket.hpp"
+#include "coupling/reduced_form_equilibrium.hpp"
 
 using namespace aerohopf;
 
@@ -26,14 +27,8 @@ TEST(PitchPlungeHopf, SpeedIndexAtMassRatio60) {
   const structure::PitchPlungeParams pp = structure::isogai_case_a(u_ref);
   const coupling::AeroelasticSystem sys =
       coupling::make_pitch_plunge_system(grid::make_aerofoil_slab(gp), fo, pp, gp.span_width);
-  flow::EulerSystem flow = sys.flow();
-  std::vector<double> wf(flow.size());
-  flow.set_free_stream(wf.data());
-  // 12 orders: the reduced Hopf form checks ||dw/dt||_inf <= 1e-8 at w0, which the wall's small
-  // cells make larger than the rms residual that 10 orders bound.
-  flow::SteadyOptions so;
-  so.drop_orders = 12.0;
-  ASSERT_TRUE(flow::solve_steady(flow, wf, so, {}).converged);
+  std::vector<double> wf;
+  ASSERT_TRUE(aerohopf::testing::steady_for_reduced_form(sys, wf).converged);
   const std::vector<double> w0 = sys.rest_state(&wf);
   const coupling::AeroelasticDynamics dyn(sys);
   const double mu = structure::pitch_plunge_mu(pp);  // mass ratio 60

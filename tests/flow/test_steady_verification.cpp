@@ -21,13 +21,23 @@ struct Solved {
   SteadyResult res;
 };
 
-Solved solve(grid::MultiBlockGrid g, const FlowOptions& o) {
+Solved solve(grid::MultiBlockGrid g, const FlowOptions& o, const SteadyOptions& so = {}) {
   Solved s;
   s.sys = std::make_unique<EulerSystem>(std::move(g), o);
   s.w.resize(s.sys->size());
   s.sys->set_free_stream(s.w.data());
-  s.res = solve_steady(*s.sys, s.w, SteadyOptions{});
+  s.res = solve_steady(*s.sys, s.w, so);
   return s;
+}
+
+/// max |a - b| / max |b|.
+double max_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double diff = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    diff = std::max(diff, std::abs(a[i] - b[i]));
+    scale = std::max(scale, std::abs(b[i]));
+  }
+  return diff / scale;
 }
 
 /// Volume-weighted rms of the entropy deviation (p / rho^gamma) / s_inf - 1.
@@ -230,19 +240,15 @@ TEST(SteadyVerification, AKeptPreconditionerJacobianConvergesToTheSameFlowWithFe
   const Restart kept = restart_at_new_mach(*s.sys, s.w, true, s.res.residual, 3);
   ASSERT_TRUE(every.res.converged) << every.res.message;
   ASSERT_TRUE(kept.res.converged) << kept.res.message;
-  double diff = 0.0, scale = 0.0;
-  for (std::size_t i = 0; i < kept.w.size(); ++i) {
-    diff = std::max(diff, std::abs(kept.w[i] - every.w[i]));
-    scale = std::max(scale, std::abs(every.w[i]));
-  }
+  const double rel = max_relative_difference(kept.w, every.w);
   std::printf("every step: %d steps, %d assemblies, %d GMRES; kept for 3: %d steps, %d assemblies, %d GMRES; "
               "max |dw| / max |w| = %.2e\n",
               every.res.steps, every.res.jacobian_updates, every.res.linear_iterations, kept.res.steps,
-              kept.res.jacobian_updates, kept.res.linear_iterations, diff / scale);
+              kept.res.jacobian_updates, kept.res.linear_iterations, rel);
   EXPECT_EQ(every.res.jacobian_updates, every.res.steps);
   EXPECT_LE(kept.res.jacobian_updates, (kept.res.steps + 2) / 3);
   EXPECT_LE(kept.res.steps, every.res.steps + 1);
-  EXPECT_LT(diff / scale, 1e-7);
+  EXPECT_LT(rel, 1e-7);
 }
 
 TEST(SteadyVerification, TheIluOneFillPreconditionerConvergesToTheSameFlowInFewerIterations) {
@@ -259,16 +265,12 @@ TEST(SteadyVerification, TheIluOneFillPreconditionerConvergesToTheSameFlowInFewe
   const Restart ilu1 = restart_at_new_mach(*s.sys, s.w, true, s.res.residual, 1, 1, false);
   const Restart kept = restart_at_new_mach(*s.sys, s.w, true, s.res.residual, 3, 1, false);
   for (const Restart* r : {&ilu0, &ilu1, &kept}) ASSERT_TRUE(r->res.converged) << r->res.message;
-  double diff = 0.0, scale = 0.0;
-  for (std::size_t i = 0; i < ilu0.w.size(); ++i) {
-    diff = std::max({diff, std::abs(ilu1.w[i] - ilu0.w[i]), std::abs(kept.w[i] - ilu0.w[i])});
-    scale = std::max(scale, std::abs(ilu0.w[i]));
-  }
+  const double rel = std::max(max_relative_difference(ilu1.w, ilu0.w), max_relative_difference(kept.w, ilu0.w));
   std::printf("ILU(0): %d steps, %d GMRES; ILU(1): %d steps, %d GMRES; ILU(1) kept for 3: %d steps, %d GMRES; "
               "max |dw| / max |w| = %.2e\n",
               ilu0.res.steps, ilu0.res.linear_iterations, ilu1.res.steps, ilu1.res.linear_iterations, kept.res.steps,
-              kept.res.linear_iterations, diff / scale);
-  EXPECT_LT(diff / scale, 1e-7);
+              kept.res.linear_iterations, rel);
+  EXPECT_LT(rel, 1e-7);
   EXPECT_LT(ilu1.res.linear_iterations, 0.85 * ilu0.res.linear_iterations);  // tiny: 70 against 91
   EXPECT_LT(kept.res.linear_iterations, ilu0.res.linear_iterations);
 }
@@ -280,26 +282,17 @@ TEST(SteadyVerification, ASinglePrecisionKrylovBasisConvergesToTheSameFlow) {
   FlowOptions o;
   o.mach = 0.96;
   const auto run = [&](bool float_basis) {
-    Solved s;
-    s.sys = std::make_unique<EulerSystem>(grid::make_agard_wing(grid::agard_preset("tiny")), o);
-    s.w.resize(s.sys->size());
-    s.sys->set_free_stream(s.w.data());
     SteadyOptions so;
     so.float_basis_cells = float_basis ? 0 : SteadyOptions::kNever;
-    s.res = solve_steady(*s.sys, s.w, so);
-    return s;
+    return solve(grid::make_agard_wing(grid::agard_preset("tiny")), o, so);
   };
   const Solved f = run(true), d = run(false);
   ASSERT_TRUE(f.res.converged) << f.res.message;
   ASSERT_TRUE(d.res.converged) << d.res.message;
-  double diff = 0.0, scale = 0.0;
-  for (std::size_t i = 0; i < f.w.size(); ++i) {
-    diff = std::max(diff, std::abs(f.w[i] - d.w[i]));
-    scale = std::max(scale, std::abs(d.w[i]));
-  }
+  const double rel = max_relative_difference(f.w, d.w);
   std::printf("float basis: %d steps, %d GMRES; double: %d steps, %d GMRES; max |dw| / max |w| = %.2e\n",
-              f.res.steps, f.res.linear_iterations, d.res.steps, d.res.linear_iterations, diff / scale);
+              f.res.steps, f.res.linear_iterations, d.res.steps, d.res.linear_iterations, rel);
   EXPECT_EQ(f.res.steps, d.res.steps);
   EXPECT_NEAR(f.res.linear_iterations, d.res.linear_iterations, 0.05 * d.res.linear_iterations + 1);
-  EXPECT_LT(diff / scale, 1e-7);
+  EXPECT_LT(rel, 1e-7);
 }

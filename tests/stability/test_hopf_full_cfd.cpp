@@ -13,6 +13,7 @@
 #include "aerohopf/flow/steady_solver.hpp"
 #include "aerohopf/grid/generators.hpp"
 #include "aerohopf/stability/hopf_bracket.hpp"
+#include "coupling/reduced_form_equilibrium.hpp"
 #include "../../src/stability/hopf_operator.hpp"  // internal: the Newton-matrix product under test
 
 using namespace aerohopf;
@@ -40,14 +41,8 @@ struct IsogaiHopf {
   }
 
   IsogaiHopf() : sys(make_system()) {
-    flow::EulerSystem flow = sys.flow();
-    std::vector<double> wf(flow.size());
-    flow.set_free_stream(wf.data());
-    // 12 orders: the reduced Hopf form checks ||dw/dt||_inf <= 1e-8 at w0, which the wall's small
-    // cells make larger than the rms residual that 10 orders bound.
-    flow::SteadyOptions so;
-    so.drop_orders = 12.0;
-    EXPECT_TRUE(flow::solve_steady(flow, wf, so, {}).converged);
+    std::vector<double> wf;
+    EXPECT_TRUE(aerohopf::testing::steady_for_reduced_form(sys, wf).converged);
     w0 = sys.rest_state(&wf);
     dyn = std::make_unique<coupling::AeroelasticDynamics>(sys);
     p = {structure::pitch_plunge_mu(structure::isogai_case_a(8.0)), 1.0};
