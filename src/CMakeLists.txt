@@ -62,7 +62,7 @@ target_include_directories(aerohopf_stability PRIVATE ${AEROHOPF_KLU_INCLUDE_DIR
 aerohopf_module(coupling
   SOURCES coupling/cvt.cpp coupling/mesh_motion.cpp coupling/surface_modes.cpp coupling/generalized_forces.cpp
           coupling/aeroelastic_system.cpp coupling/aeroelastic_builders.cpp coupling/aeroelastic_dynamics.cpp
-          coupling/flutter_start.cpp coupling/moving_grid_residual.cpp
+          coupling/flutter_start.cpp coupling/aero_transfer.cpp coupling/moving_grid_residual.cpp
   PUBLIC_DEPS aerohopf::core aerohopf::flow aerohopf::structure aerohopf::stability aerohopf::timedomain)
 
 aerohopf_module(timedomain
