@@ -220,8 +220,18 @@ stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDyna
   // point below the reference speed has r < 1).
   const double r_min = hc.sweep_speed ? std::min(hc.start, hc.end) : coupling::AeroelasticDynamics::speed_ratio(p);
   const double omega_max = hc.omega_max > 0.0 ? hc.omega_max : 1.5 * wn.maxCoeff() / r_min;
-  Stopwatch table_clock;
-  const coupling::AeroTransfer H(dyn.system(), w0.data(), 0.0, omega_max, hc.transfer,
+  Stopwatch table_clock, solve_clock;
+  coupling::TransferOptions transfer = hc.transfer;
+  // A frequency's flow solves (one per structural mode) are reported one by one when they are
+  // long (fine grid: tens of minutes each); within a minute, at debug level.
+  transfer.column_done = [&](double omega, int done, int columns, int its) {
+    const double t = solve_clock.seconds();
+    spdlog::log(t >= 60.0 ? spdlog::level::info : spdlog::level::debug,
+                "  flow solve {}/{} of H(i omega) at omega = {:.8g}: {} GMRES iterations ({:.1f} s; {})", done, columns,
+                omega, its, t, time_left(t, done, columns));
+    if (done == columns) solve_clock.reset();
+  };
+  const coupling::AeroTransfer H(dyn.system(), w0.data(), 0.0, omega_max, transfer,
                                  [&](int j, double omega, int its) {
                                    const double t = table_clock.seconds();
                                    spdlog::info("aerodynamic transfer H(i omega) {}/{} at omega = {:.5g}: {} ({:.1f} s; {})",
@@ -242,6 +252,7 @@ stability::HopfGuess bracket(const HopfCase& hc, const coupling::AeroelasticDyna
   const coupling::PkStart st =
       coupling::pk_hopf_start(dyn, H, w0, p, k, values, pk, [&](const coupling::PkSweepPoint& pt) {
         refine_clock.reset();  // the sweep is cheap (H interpolated): the refinement follows its last point
+        solve_clock.reset();
         if (pt.critical < 0) {
           spdlog::warn("sweep {} = {:.6g}: no branch converged ({})", name, pt.value,
                        pt.branches.empty() ? "" : pt.branches[0].message);

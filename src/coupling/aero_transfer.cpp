@@ -7,6 +7,7 @@
 #include <cmath>
 #include <exception>
 #include <future>
+#include <mutex>
 #include <utility>
 
 #include "aerohopf/core/error.hpp"
@@ -53,6 +54,8 @@ void shifted_flow_solve(std::size_t n, const flow::FloatBlockMatrix* A2, const d
     return std::sqrt(s);
   };
   const auto precond = [&](const double* in, double* out) { pre.solve(in, in + n, out, out + n); };
+  std::mutex report;
+  int finished = 0;
   // Columns first, first + stride, ...: returns their GMRES iterations.
   const auto solve_columns = [&](Eigen::Index first, Eigen::Index stride, const Product& product) {
     const auto apply = [&](const double* in, double* out) {
@@ -118,6 +121,10 @@ void shifted_flow_solve(std::size_t n, const flow::FloatBlockMatrix* A2, const d
              omega, c, o.restart, kr.final_residual / bn, o.rel_tol, its, kr.message);
       }
       for (std::size_t i = 0; i < n; ++i) Y(static_cast<Eigen::Index>(i), c) = Complex(x[i], x[n + i]);
+      if (o.column_done) {
+        const std::lock_guard<std::mutex> lock(report);
+        o.column_done(omega, ++finished, static_cast<int>(cols), its);
+      }
     }
     return done;
   };

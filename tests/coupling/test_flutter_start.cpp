@@ -3,10 +3,11 @@
 // its observed convergence in the number of frequencies), and the p-k crossing against the Hopf
 // point of the whole coupled system, at which the reduced structural eigenproblem with H
 // evaluated directly must have the eigenvalue i omega exactly; and the table on two threads
-// against one.
+// against one, with its per-solve reports.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 
@@ -182,10 +183,27 @@ TEST(FlutterStart, TwoThreadsGiveTheOneThreadTableToTheLastDigit) {
     one.stored_operator = two.stored_operator = stored;
     one.threads = 1;
     two.threads = 2;
+    // Each flow solve is reported once, one report at a time, counting 1, 2 within its frequency,
+    // and the reported iterations add up to the table's.
+    std::atomic<int> inside{0};
+    bool overlapped = false;
+    std::vector<int> order;
+    long reported = 0;
+    two.column_done = [&](double, int done, int columns, int its) {
+      overlapped = overlapped || inside.fetch_add(1) != 0;
+      order.push_back(done);
+      EXPECT_EQ(columns, 2);
+      reported += its;
+      inside.fetch_sub(1);
+    };
     const coupling::AeroTransfer h1(*s.sys, s.w0.data(), 0.0, 0.6, one), h2(*s.sys, s.w0.data(), 0.0, 0.6, two);
+    EXPECT_FALSE(overlapped);
+    EXPECT_EQ(order, (std::vector<int>{1, 2, 1, 2, 1, 2}));
+    EXPECT_EQ(reported, h2.gmres_iterations());
     for (double w : h1.nodes()) EXPECT_EQ((h2.at(w) - h1.at(w)).norm(), 0.0) << "omega " << w << ", stored " << stored;
     EXPECT_EQ((h2.evaluate(0.2437) - h1.evaluate(0.2437)).norm(), 0.0) << "stored " << stored;
     EXPECT_EQ(h2.gmres_iterations(), h1.gmres_iterations());
+    EXPECT_EQ(reported, h2.gmres_iterations());
     EXPECT_GT(h1.gmres_iterations(), 0);
   }
 }

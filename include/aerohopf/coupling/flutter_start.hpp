@@ -59,6 +59,10 @@ struct TransferOptions {
   /// first keeps its own copy of the system for the exact products. The table is the same
   /// whatever the number. With preconditioner_fill > 0 the solves run on one thread.
   int threads = 2;
+  /// Called as each flow solve (one column of H) finishes, one call at a time whatever the
+  /// threads: the frequency, the columns finished so far and in all, and that column's GMRES
+  /// iterations. Empty: nothing is reported.
+  std::function<void(double omega, int done, int columns, int gmres_iterations)> column_done;
 };
 
 /// Where H(i omega) from flow solves is kept between runs (a checkpoint): `lookup` fills H and
