@@ -1,8 +1,8 @@
 #pragma once
 // The aeroelastic system as a stability::DynamicalSystem (p = {mu}), with its shifted solver:
 // (A - sigma I) for complex sigma by a block LU of [A_ff - sigma, A_fs; A_sf, A_ss - sigma] in
-// which A_ff - sigma is approximated by the block ILU(0) of the first-order flow Jacobian
-// (5 x 5 blocks, real or complex, stored in float), and the structure enters exactly through its
+// which A_ff - sigma is approximated from the first-order flow Jacobian (the shifted multigrid
+// cycle or block ILU; 5 x 5 blocks, real or complex, stored in float), and the structure enters exactly through its
 // 2n x 2n Schur complement. The Exact level wraps that preconditioner in GMRES on the exact
 // coupled product.
 #include <memory>

@@ -1,7 +1,8 @@
 #pragma once
 // Steady states of the Euler equations by Newton-Krylov with pseudo-transient continuation:
 // (V/dt - A) dw = R(w) with local time steps whose CFL grows as the residual falls (bounded
-// switched evolution relaxation), GMRES preconditioned by block ILU(0) of the first-order Jacobian, and
+// switched evolution relaxation), GMRES preconditioned by the first-order Jacobian (the
+// multigrid cycle with D-ILU smoothing by default, flow/multigrid_levels.hpp; or block ILU), and
 // the exact second-order operator applied matrix-free (or assembled), so the final steps are
 // Newton steps on the second-order residual.
 #include <functional>
