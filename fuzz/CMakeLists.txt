@@ -22,16 +22,14 @@ aerohopf_fuzz_target(fuzz_plot3d aerohopf::grid)
 aerohopf_fuzz_target(fuzz_boundary_file aerohopf::grid)
 aerohopf_fuzz_target(fuzz_mode_csv aerohopf::structure)
 aerohopf_fuzz_target(fuzz_mode_tecplot aerohopf::structure)
-# The trace checkpoint's reader is the app's (src/app/trace_checkpoint.cpp), compiled in here alone.
+# The trace checkpoint's reader (src/flutter/trace_checkpoint.cpp), compiled in here alone.
 aerohopf_fuzz_target(fuzz_trace_checkpoint aerohopf::grid)
-target_sources(fuzz_trace_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/src/app/trace_checkpoint.cpp)
-target_include_directories(fuzz_trace_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/src/app)
+target_sources(fuzz_trace_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/src/flutter/trace_checkpoint.cpp)
 
-# The flutter point's checkpoint reader (src/app/point_checkpoint.cpp), with the trace's identity checks.
+# The flutter point's checkpoint reader (src/flutter/point_checkpoint.cpp), with the trace's identity checks.
 aerohopf_fuzz_target(fuzz_hopf_checkpoint aerohopf::grid)
-target_sources(fuzz_hopf_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/src/app/point_checkpoint.cpp
-                                            ${PROJECT_SOURCE_DIR}/src/app/trace_checkpoint.cpp)
-target_include_directories(fuzz_hopf_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/src/app)
+target_sources(fuzz_hopf_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/src/flutter/point_checkpoint.cpp
+                                            ${PROJECT_SOURCE_DIR}/src/flutter/trace_checkpoint.cpp)
 
 # The Plot3D and boundary-file seeds of fuzz/corpus/ (not part of aerohopf_fuzz; see make_seeds.cpp).
 add_executable(fuzz_make_seeds make_seeds.cpp)

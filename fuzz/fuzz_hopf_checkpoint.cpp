@@ -1,5 +1,5 @@
 // The flutter point's checkpoint (checkpoint/point.json with steady.bin and start.bin, read by
-// app::PointCheckpoint): the first byte picks the input. 0: point.json against a fixed problem
+// flutter::PointCheckpoint): the first byte picks the input. 0: point.json against a fixed problem
 // identity (the refusals of another problem); 1: point.json against the identity it holds itself
 // (so that the checks past the identity are reached; the state files are absent); 2: steady.bin
 // behind a fixed head that names a converged 10-value flow.
@@ -8,16 +8,16 @@
 #include <filesystem>
 #include <string>
 
+#include "aerohopf/flutter/point_checkpoint.hpp"
+#include "aerohopf/flutter/trace_checkpoint.hpp"
 #include "fuzz_common.hpp"
-#include "point_checkpoint.hpp"
-#include "trace_checkpoint.hpp"
 
 namespace {
 
 const nlohmann::json& fixed_identity() {
   static const nlohmann::json id = [] {
     const aerohopf::CaseFile cf = aerohopf::CaseFile::parse("[grid]\ntype = \"aerofoil\"\n", "fuzz.toml");
-    return aerohopf::app::problem_identity(cf, aerohopf::grid::make_aerofoil_slab(aerohopf::fuzz::seed_slab()), "");
+    return aerohopf::flutter::problem_identity(cf, aerohopf::grid::make_aerofoil_slab(aerohopf::fuzz::seed_slab()), "");
   }();
   return id;
 }
@@ -55,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                                   text.size());
       aerohopf::fuzz::write_input("checkpoint/steady.bin", data, size);
     }
-    aerohopf::app::PointCheckpoint ck(dir, id, true, kFlow);
+    aerohopf::flutter::PointCheckpoint ck(dir, id, true, kFlow);
     (void)ck.take_steady_flow();
     if (ck.has_start()) {
       nlohmann::json info;

@@ -10,8 +10,8 @@
 #include <cstring>
 #include <fstream>
 
+#include "aerohopf/flutter/trace_checkpoint.hpp"
 #include "fuzz_common.hpp"
-#include "trace_checkpoint.hpp"
 
 namespace {
 
@@ -25,7 +25,7 @@ std::size_t header_size(const std::uint8_t* data, std::size_t size, std::size_t 
 const nlohmann::json& fixed_identity() {
   static const nlohmann::json id = [] {
     const aerohopf::CaseFile cf = aerohopf::CaseFile::parse("[grid]\ntype = \"aerofoil\"\n", "fuzz.toml");
-    return aerohopf::app::problem_identity(cf, aerohopf::grid::make_aerofoil_slab(aerohopf::fuzz::seed_slab()), "");
+    return aerohopf::flutter::problem_identity(cf, aerohopf::grid::make_aerofoil_slab(aerohopf::fuzz::seed_slab()), "");
   }();
   return id;
 }
@@ -48,16 +48,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             j["problem"].value("modes", nlohmann::json()).is_string())
           id = j["problem"];
       }
-      aerohopf::app::read_checkpoint_head(path, id, {"steady_target"}, {"flow_start", "warm_stalls"});
+      aerohopf::flutter::read_checkpoint_head(path, id, {"steady_target"}, {"flow_start", "warm_stalls"});
     } else if (mode == 2) {
       const std::string path = aerohopf::fuzz::write_input("state_1.bin", data, size);
-      aerohopf::app::read_state(path, header_size(data, size, 4, 10), header_size(data, size, 5, 14));
+      aerohopf::flutter::read_state(path, header_size(data, size, 4, 10), header_size(data, size, 5, 14));
     } else {
       const std::string path = aerohopf::fuzz::write_input("state_2.bin", data, size);
       std::ifstream in(path, std::ios::binary);
       const std::size_t n = header_size(data, size, 11, 14);
       for (int i = 0; i < 2 && in.peek() != std::char_traits<char>::eof(); ++i)
-        aerohopf::app::read_branch_point(in, n, path);
+        aerohopf::flutter::read_branch_point(in, n, path);
     }
   } catch (const aerohopf::Error& e) {
     aerohopf::fuzz::expected_error(e);

@@ -76,9 +76,11 @@ aerohopf_module(timedomain
 # The flutter workflow: the case tables of a flutter point, the model at any Mach number, the
 # steady and static aeroelastic equilibria, the eigen start's sweep and the Hopf solve.
 aerohopf_module(flutter
-  SOURCES flutter/flutter_case.cpp flutter/flutter_point.cpp flutter/parameter_sweep.cpp
+  SOURCES flutter/flutter_case.cpp flutter/flutter_point.cpp flutter/parameter_sweep.cpp flutter/mach_dynamics.cpp
+          flutter/point_checkpoint.cpp flutter/trace_checkpoint.cpp flutter/trace_case.cpp flutter/boundary_trace.cpp
+          flutter/natural_trace.cpp flutter/arclength_trace.cpp flutter/checkpointed_steady.cpp
   PUBLIC_DEPS aerohopf::coupling aerohopf::grid aerohopf::structure
-  PRIVATE_DEPS spdlog::spdlog)
+  PRIVATE_DEPS spdlog::spdlog Threads::Threads)
 
 # Umbrella target for users: aerohopf::aerohopf links every module.
 add_library(aerohopf_all INTERFACE)
@@ -91,8 +93,8 @@ install(TARGETS aerohopf_all EXPORT aerohopfTargets)
 # The commands, as a library of their own so that tests and fuzz targets reach their readers (the
 # case set-up, the trace checkpoint); not installed.
 add_library(aerohopf_app STATIC app/case_setup.cpp app/cmd_grid.cpp app/cmd_steady.cpp app/cmd_modes.cpp
-            app/cmd_hopf.cpp app/cmd_trace.cpp app/trace_checkpoint.cpp app/point_checkpoint.cpp app/checkpointed_steady.cpp app/cmd_transient.cpp app/mach_dynamics.cpp
-            app/plot.cpp app/trace_case.cpp app/transient_case.cpp app/cmd_keys.cpp)
+            app/cmd_hopf.cpp app/cmd_trace.cpp app/cmd_transient.cpp
+            app/plot.cpp app/transient_case.cpp app/cmd_keys.cpp)
 target_include_directories(aerohopf_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_link_libraries(aerohopf_app PUBLIC aerohopf::aerohopf CLI11::CLI11 spdlog::spdlog Threads::Threads)
 aerohopf_warnings(aerohopf_app)

@@ -23,6 +23,8 @@
 #include "aerohopf/coupling/aeroelastic_dynamics.hpp"
 #include "aerohopf/coupling/flutter_start.hpp"
 #include "aerohopf/flow/steady_solver.hpp"
+#include "aerohopf/flutter/point_checkpoint.hpp"
+#include "aerohopf/flutter/trace_checkpoint.hpp"
 #include "aerohopf/grid/grid_options.hpp"
 #include "aerohopf/grid/vtk.hpp"
 #include "aerohopf/stability/hopf_bracket.hpp"
@@ -30,8 +32,6 @@
 #include "commands.hpp"
 #include "hopf_case.hpp"
 #include "plot.hpp"
-#include "point_checkpoint.hpp"
-#include "trace_checkpoint.hpp"
 
 namespace aerohopf::app {
 

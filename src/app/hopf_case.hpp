@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "aerohopf/flutter/boundary_trace.hpp"
 #include "aerohopf/flutter/flutter_case.hpp"
 #include "aerohopf/flutter/flutter_point.hpp"
 #include "aerohopf/flutter/parameter_sweep.hpp"

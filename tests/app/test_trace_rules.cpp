@@ -1,4 +1,4 @@
-// The trace's rules between points (src/app/trace_rules.hpp): the jump test on cases whose
+// The trace's rules between points (aerohopf/flutter/trace_rules.hpp): the jump test on cases whose
 // answer follows from the rule's statement and on the AGARD coarse boundary's own numbers, and
 // the order in which a later point's steady flow starts, on sequences of stalled and converged
 // starts whose levels follow from the rule's statement.
@@ -6,10 +6,10 @@
 
 #include <cmath>
 
-#include "../../src/app/trace_rules.hpp"  // internal: the trace command's rules
+#include "aerohopf/flutter/trace_rules.hpp"
 
-using aerohopf::app::detail::FlowStart;
-using aerohopf::app::detail::is_jump;
+using aerohopf::flutter::detail::FlowStart;
+using aerohopf::flutter::detail::is_jump;
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "point_checkpoint.hpp"
+#include "aerohopf/flutter/point_checkpoint.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -7,9 +7,9 @@
 #include "aerohopf/core/atomic_file.hpp"
 #include "aerohopf/core/error.hpp"
 #include "aerohopf/core/input_file.hpp"
-#include "trace_checkpoint.hpp"
+#include "aerohopf/flutter/trace_checkpoint.hpp"
 
-namespace aerohopf::app {
+namespace aerohopf::flutter {
 
 namespace {
 
@@ -204,4 +204,4 @@ void PointCheckpoint::write_head() const {
   write_text_atomically(dir_ + "/point.json", j.dump(1));
 }
 
-}  // namespace aerohopf::app
+}  // namespace aerohopf::flutter

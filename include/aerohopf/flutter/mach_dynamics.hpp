@@ -1,5 +1,5 @@
 #pragma once
-// Internal to the app: the aeroelastic system with the Mach number as a parameter, for tracing the
+// The aeroelastic system with the Mach number as a parameter, for tracing the
 // flutter boundary with the full Hopf form (equilibrium, mode, Hopf parameter, frequency and Mach
 // solved together). p = {mu, r, M}: the density ratio, the speed ratio U / U_ref and the Mach
 // number. The free-stream speed follows M through a speed-of-sound table when the case gives one
@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "aerohopf/coupling/aeroelastic_dynamics.hpp"
-#include "hopf_case.hpp"
+#include "aerohopf/flutter/flutter_point.hpp"
 
-namespace aerohopf::app {
+namespace aerohopf::flutter {
 
 class MachDynamics final : public stability::DynamicalSystem {
  public:
@@ -60,4 +60,4 @@ class MachDynamics final : public stability::DynamicalSystem {
   mutable std::vector<std::shared_ptr<const Entry>> cache_;  // most recently used last
 };
 
-}  // namespace aerohopf::app
+}  // namespace aerohopf::flutter

@@ -1,4 +1,4 @@
-#include "trace_checkpoint.hpp"
+#include "aerohopf/flutter/trace_checkpoint.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -8,7 +8,7 @@
 #include "aerohopf/core/error.hpp"
 #include "aerohopf/core/input_file.hpp"
 
-namespace aerohopf::app {
+namespace aerohopf::flutter {
 
 namespace {
 
@@ -258,4 +258,4 @@ stability::HopfBranchPoint read_branch_point(std::istream& in, std::size_t n, co
   return pt;
 }
 
-}  // namespace aerohopf::app
+}  // namespace aerohopf::flutter

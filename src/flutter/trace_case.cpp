@@ -2,10 +2,9 @@
 #include <algorithm>
 
 #include "aerohopf/core/error.hpp"
-#include "case_tables.hpp"
-#include "hopf_case.hpp"
+#include "aerohopf/flutter/boundary_trace.hpp"
 
-namespace aerohopf::app {
+namespace aerohopf::flutter {
 
 const TableSchema& trace_schema() {
   static const TableSchema t = [] {
@@ -30,7 +29,7 @@ const TableSchema& trace_schema() {
                 "the step is multiplied by target / steps taken, within 0.5 to 1.5")
             .range(1, 50),
         integer("max_points", d.max_points, "points at most").range(1, 100000),
-        number("max_jump", d.max_change,
+        number("max_jump", d.max_jump,
                "a step whose Hopf parameter or frequency differs, relative, by more than this from both the last "
                "point's and the secant prediction's is rejected as a jump to another branch, and halved")
             .range(1e-6, 10.0)
@@ -97,7 +96,7 @@ TraceCase read_trace_case(const CaseFile& cf) {
   t.mach_scale = s.number("mach_scale");
   t.target_newton_steps = s.integer("target_newton_steps");
   t.max_points = s.integer("max_points");
-  t.max_change = s.number("max_jump");
+  t.max_jump = s.number("max_jump");
   const std::string method = s.choice("method");
   t.arclength = method != "natural";
   t.sequenced = method == "sequenced";
@@ -119,4 +118,4 @@ TraceCase read_trace_case(const CaseFile& cf) {
   return t;
 }
 
-}  // namespace aerohopf::app
+}  // namespace aerohopf::flutter

@@ -1,5 +1,5 @@
 #pragma once
-// Internal to the app: the checkpoint of a flutter point's long stages, for `aerohopf hopf
+// The checkpoint of a flutter point's long stages, for `aerohopf hopf
 // --resume`. DIR/checkpoint/point.json holds the problem's identity (as the trace's checkpoint),
 // the steady solve's progress and every H(i omega) the p-k start's flow solves gave (each table
 // frequency and each direct evaluation); DIR/checkpoint/steady.bin the steady flow (converged, or
@@ -15,7 +15,7 @@
 #include "aerohopf/flow/steady_solver.hpp"
 #include "aerohopf/stability/hopf_system.hpp"
 
-namespace aerohopf::app {
+namespace aerohopf::flutter {
 
 class PointCheckpoint {
  public:
@@ -73,4 +73,4 @@ class PointCheckpoint {
 std::vector<double> checkpointed_steady(const coupling::AeroelasticSystem& sys, const flow::SteadyOptions& sopts,
                                         PointCheckpoint& ck, double interval_s, double& before_s);
 
-}  // namespace aerohopf::app
+}  // namespace aerohopf::flutter

@@ -1,13 +1,13 @@
 // MachDynamics: the aeroelastic system at any Mach number behind one DynamicalSystem, with the
 // derivative in Mach by central differences of the right-hand side.
-#include "mach_dynamics.hpp"
+#include "aerohopf/flutter/mach_dynamics.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "aerohopf/core/error.hpp"
 
-namespace aerohopf::app {
+namespace aerohopf::flutter {
 
 namespace {
 
@@ -113,4 +113,4 @@ std::unique_ptr<stability::ShiftedSolver> MachDynamics::shifted_solver(const dou
   return std::make_unique<HeldSolver>(e, std::move(s));
 }
 
-}  // namespace aerohopf::app
+}  // namespace aerohopf::flutter

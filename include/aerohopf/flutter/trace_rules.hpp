@@ -1,17 +1,17 @@
 #pragma once
-// Internal to the trace command: the rules a natural-parameter trace applies between points,
-// kept apart so that tests can check them without a flow solve.
+// The rules a natural-parameter trace applies between points, apart so that tests can check them
+// without a flow solve.
 #include <algorithm>
 #include <cmath>
 
-namespace aerohopf::app::detail {
+namespace aerohopf::flutter::detail {
 
 /// A traced point is a jump to another branch (or past a fold in Mach) if it departs by more
-/// than max_change, relative, from both the last point's value and the secant prediction. The
+/// than max_jump, relative, from both the last point's value and the secant prediction. The
 /// secant alone overshoots at a sharp minimum (AGARD's dip at M 0.98); the last point alone
 /// rejects a steep but smooth rise (AGARD beyond M 1).
-inline bool is_jump(double x, double last, double predicted, double max_change) {
-  return std::abs(x - last) > max_change * std::abs(last) && std::abs(x - predicted) > max_change * std::abs(predicted);
+inline bool is_jump(double x, double last, double predicted, double max_jump) {
+  return std::abs(x - last) > max_jump * std::abs(last) && std::abs(x - predicted) > max_jump * std::abs(predicted);
 }
 
 /// Where a later point's steady flow starts: 0, the secant through the last two flows; 1, the
@@ -33,4 +33,4 @@ struct FlowStart {
   }
 };
 
-}  // namespace aerohopf::app::detail
+}  // namespace aerohopf::flutter::detail

@@ -5,10 +5,10 @@
 #include <cmath>
 
 #include "aerohopf/core/resources.hpp"
-#include "hopf_case.hpp"
-#include "point_checkpoint.hpp"
+#include "aerohopf/flutter/flutter_point.hpp"
+#include "aerohopf/flutter/point_checkpoint.hpp"
 
-namespace aerohopf::app {
+namespace aerohopf::flutter {
 
 std::vector<double> checkpointed_steady(const coupling::AeroelasticSystem& sys, const flow::SteadyOptions& sopts,
                                         PointCheckpoint& ck, double interval_s, double& before_s) {
@@ -50,4 +50,4 @@ std::vector<double> checkpointed_steady(const coupling::AeroelasticSystem& sys, 
   return w0;
 }
 
-}  // namespace aerohopf::app
+}  // namespace aerohopf::flutter

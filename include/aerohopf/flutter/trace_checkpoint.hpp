@@ -1,5 +1,5 @@
 #pragma once
-// Internal to the app: the trace's checkpoint files read back with every check a resume needs.
+// The trace's checkpoint files read back with every check a resume needs.
 // checkpoint/trace.json holds the rows, the name of the state file and the identity of the problem
 // (the case's keys, a digest of the grid and of the mode file); checkpoint/state_N.bin the state.
 // A resume refuses a checkpoint of another problem, and a corrupt, truncated or non-finite one,
@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "aerohopf/core/case_file.hpp"
+#include "aerohopf/flutter/trace_rules.hpp"
 #include "aerohopf/grid/multiblock.hpp"
 #include "aerohopf/stability/hopf_continuation.hpp"
-#include "trace_rules.hpp"
 
-namespace aerohopf::app {
+namespace aerohopf::flutter {
 
 /// What defines the problem a trace solves: every case key but those that only say where the
 /// trace stops or how many threads it uses, the grid's digest and the mode file's digest.
@@ -54,4 +54,4 @@ TraceState read_state(const std::string& path, std::size_t n_flow, std::size_t n
 void write_branch_point(std::ostream& o, const stability::HopfBranchPoint& pt);
 stability::HopfBranchPoint read_branch_point(std::istream& in, std::size_t n, const std::string& path);
 
-}  // namespace aerohopf::app
+}  // namespace aerohopf::flutter
