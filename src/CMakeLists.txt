@@ -79,7 +79,8 @@ aerohopf_module(flutter
   SOURCES flutter/flutter_case.cpp flutter/flutter_point.cpp flutter/parameter_sweep.cpp flutter/mach_dynamics.cpp
           flutter/point_checkpoint.cpp flutter/trace_checkpoint.cpp flutter/trace_case.cpp flutter/boundary_trace.cpp
           flutter/natural_trace.cpp flutter/arclength_trace.cpp flutter/checkpointed_steady.cpp
-  PUBLIC_DEPS aerohopf::coupling aerohopf::grid aerohopf::structure
+          flutter/transient_case.cpp flutter/transient_recorder.cpp flutter/transient_run.cpp
+  PUBLIC_DEPS aerohopf::coupling aerohopf::grid aerohopf::structure aerohopf::timedomain
   PRIVATE_DEPS spdlog::spdlog Threads::Threads)
 
 # Umbrella target for users: aerohopf::aerohopf links every module.
@@ -94,7 +95,7 @@ install(TARGETS aerohopf_all EXPORT aerohopfTargets)
 # case set-up, the trace checkpoint); not installed.
 add_library(aerohopf_app STATIC app/case_setup.cpp app/cmd_grid.cpp app/cmd_steady.cpp app/cmd_modes.cpp
             app/cmd_hopf.cpp app/cmd_trace.cpp app/cmd_transient.cpp
-            app/plot.cpp app/transient_case.cpp app/cmd_keys.cpp)
+            app/plot.cpp app/cmd_keys.cpp)
 target_include_directories(aerohopf_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_link_libraries(aerohopf_app PUBLIC aerohopf::aerohopf CLI11::CLI11 spdlog::spdlog Threads::Threads)
 aerohopf_warnings(aerohopf_app)

@@ -53,6 +53,7 @@ add_subdirectory(flow)
 add_subdirectory(coupling)
 add_subdirectory(stability)
 add_subdirectory(timedomain)
+add_subdirectory(flutter)
 add_subdirectory(app)
 
 # The source tree's rules (tests/layout/check_layout.cmake): module dependencies and formatting.

@@ -10,6 +10,7 @@
 #include "aerohopf/flutter/flutter_case.hpp"
 #include "aerohopf/flutter/flutter_point.hpp"
 #include "aerohopf/flutter/parameter_sweep.hpp"
+#include "aerohopf/flutter/transient_run.hpp"
 
 namespace aerohopf::app {
 

@@ -1,4 +1,3 @@
-aerohopf_test(test_app_trace_rules unit test_trace_rules.cpp)
 aerohopf_test(test_app_cli_grid regression test_cli_grid.cpp)
 aerohopf_test(test_app_cli_bad_input regression test_cli_bad_input.cpp)
 aerohopf_test(test_app_cli_steady regression test_cli_steady.cpp)

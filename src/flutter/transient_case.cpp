@@ -1,8 +1,8 @@
 // The [transient] and [verify] tables: their schemas and readers.
 #include "aerohopf/core/error.hpp"
-#include "case_tables.hpp"
+#include "aerohopf/flutter/transient_run.hpp"
 
-namespace aerohopf::app {
+namespace aerohopf::flutter {
 
 const TableSchema& transient_schema() {
   static const TableSchema t = [] {
@@ -102,4 +102,4 @@ std::vector<double> read_verify_factors(const CaseFile& cf) {
   return f;
 }
 
-}  // namespace aerohopf::app
+}  // namespace aerohopf::flutter

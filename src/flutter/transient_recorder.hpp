@@ -1,0 +1,51 @@
+#pragma once
+// Internal to the flutter module: the observer of a transient run (transient_run.cpp).
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "aerohopf/core/resources.hpp"
+#include "aerohopf/flutter/transient_run.hpp"
+#include "aerohopf/timedomain/transient.hpp"
+
+namespace aerohopf::flutter::detail {
+
+/// The observer of a run: a history.csv row per step (flushed, so a failed run keeps it), the
+/// analysed coordinate's samples, a progress line per reference period, the divergence checks
+/// (growth beyond max_growth, non-physical flow, folded grid) and the VTK snapshots.
+class Recorder {
+ public:
+  Recorder(const coupling::AeroelasticSystem& sys, const TransientCase& tc, double period, const std::string& out);
+  /// The integrator's observer: false stops the run (a signal, divergence, a non-physical state, I/O).
+  bool operator()(double tt, const std::vector<double>& w, const timedomain::TransientStats& st);
+
+  std::vector<double> times, values;  ///< the analysed coordinate q_{response} against time, minus `offset`
+  double offset = 0.0;                ///< its static value (non-zero about a deflected equilibrium)
+  double t_end = 0.0;                 ///< where the run ends, for the progress lines' time left
+  std::string stop_reason;            ///< why this observer stopped the run ("" if it did not)
+  bool diverged = false;
+  int interrupted = 0;  ///< the signal that stopped the run (0: none)
+  int response() const { return response_; }
+
+ private:
+  bool record(double tt, const std::vector<double>& w, const timedomain::TransientStats& st);
+  void snapshot(double tt, const std::vector<double>& w);
+
+  const coupling::AeroelasticSystem& sys_;
+  const TransientCase& tc_;
+  double period_;
+  std::string out_;
+  std::ofstream csv_;
+  int response_;
+  double t0_ = 0.0, next_report_ = 0.0, amp_first_ = 0.0, amp_period_ = 0.0;
+  Stopwatch clock_;
+  std::string pvd_;
+  int snapshots_ = 0;
+  long last_snapshot_step_ = -1;
+};
+
+/// The damping of the recorded response: the matrix-pencil + least-squares fit when valid (it also
+/// resolves the frequency best), else the logarithmic decrement, else the peak ratio.
+void analyse(const Recorder& rec, double t_start, TransientRun& r);
+
+}  // namespace aerohopf::flutter::detail
