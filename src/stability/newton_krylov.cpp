@@ -20,6 +20,7 @@
 #include "aerohopf/sundials/nvector.hpp"
 #include "aerohopf/sundials/trampoline.hpp"
 #include "fingerprint.hpp"
+#include "kinsol_flags.hpp"
 
 namespace aerohopf::stability {
 
@@ -138,35 +139,6 @@ void check(int flag, const char* what) {
   if (flag != KIN_SUCCESS) fail("newton_krylov: {} failed: {} ({})", what, kinsol_flag_name(flag), flag);
 }
 
-const char* flag_meaning(int flag) {
-  switch (flag) {
-    case KIN_STEP_LT_STPTOL:
-      return "the step fell below step_tol while the residual is still above ftol (stalled)";
-    case KIN_LINESEARCH_NONCONV:
-      return "the line search found no acceptable step";
-    case KIN_MAXITER_REACHED:
-      return "the Newton iteration limit was reached";
-    case KIN_MXNEWT_5X_EXCEEDED:
-      return "five consecutive steps exceeded the maximum Newton step (diverging)";
-    case KIN_LINESEARCH_BCFAIL:
-      return "the line search could not satisfy the beta condition";
-    case KIN_LINSOLV_NO_RECOVERY:
-      return "the Krylov solve failed even with a fresh preconditioner";
-    case KIN_LSETUP_FAIL:
-      return "the preconditioner setup failed";
-    case KIN_LSOLVE_FAIL:
-      return "the linear solve failed unrecoverably";
-    case KIN_SYSFUNC_FAIL:
-      return "the residual evaluation failed unrecoverably";
-    case KIN_FIRST_SYSFUNC_ERR:
-      return "the residual failed at the initial guess";
-    case KIN_REPTD_SYSFUNC_ERR:
-      return "the residual failed repeatedly";
-    default:
-      return "";
-  }
-}
-
 SUNLinearSolver make_krylov(N_Vector tmpl, const NewtonOptions& o, bool precond, SUNContext ctx) {
   const int pretype = precond ? SUN_PREC_RIGHT : SUN_PREC_NONE;
   if (o.krylov == NewtonOptions::Krylov::FloatGmres) {
@@ -209,59 +181,6 @@ void configure(void* mem, const NewtonOptions& o) {
   check(KINSetPrintLevel(mem, 0), "KINSetPrintLevel");
 }
 
-}  // namespace
-
-const char* kinsol_flag_name(int flag) {
-  switch (flag) {
-    case KIN_SUCCESS:
-      return "KIN_SUCCESS";
-    case KIN_INITIAL_GUESS_OK:
-      return "KIN_INITIAL_GUESS_OK";
-    case KIN_STEP_LT_STPTOL:
-      return "KIN_STEP_LT_STPTOL";
-    case KIN_WARNING:
-      return "KIN_WARNING";
-    case KIN_MEM_NULL:
-      return "KIN_MEM_NULL";
-    case KIN_ILL_INPUT:
-      return "KIN_ILL_INPUT";
-    case KIN_NO_MALLOC:
-      return "KIN_NO_MALLOC";
-    case KIN_MEM_FAIL:
-      return "KIN_MEM_FAIL";
-    case KIN_LINESEARCH_NONCONV:
-      return "KIN_LINESEARCH_NONCONV";
-    case KIN_MAXITER_REACHED:
-      return "KIN_MAXITER_REACHED";
-    case KIN_MXNEWT_5X_EXCEEDED:
-      return "KIN_MXNEWT_5X_EXCEEDED";
-    case KIN_LINESEARCH_BCFAIL:
-      return "KIN_LINESEARCH_BCFAIL";
-    case KIN_LINSOLV_NO_RECOVERY:
-      return "KIN_LINSOLV_NO_RECOVERY";
-    case KIN_LINIT_FAIL:
-      return "KIN_LINIT_FAIL";
-    case KIN_LSETUP_FAIL:
-      return "KIN_LSETUP_FAIL";
-    case KIN_LSOLVE_FAIL:
-      return "KIN_LSOLVE_FAIL";
-    case KIN_SYSFUNC_FAIL:
-      return "KIN_SYSFUNC_FAIL";
-    case KIN_FIRST_SYSFUNC_ERR:
-      return "KIN_FIRST_SYSFUNC_ERR";
-    case KIN_REPTD_SYSFUNC_ERR:
-      return "KIN_REPTD_SYSFUNC_ERR";
-    case KIN_VECTOROP_ERR:
-      return "KIN_VECTOROP_ERR";
-    case KIN_CONTEXT_ERR:
-      return "KIN_CONTEXT_ERR";
-    default:
-      return "unknown KINSOL flag";
-  }
-}
-
-namespace {
-
 // The outcome after KINSol returned: counters, the recomputed residual and last step, verdict.
 void summarise(Session& s, const std::vector<double>& u, const NewtonOptions& o, NewtonResult& r) {
   KINGetNumNonlinSolvIters(s.mem, &r.iterations);
@@ -303,7 +222,8 @@ void summarise(Session& s, const std::vector<double>& u, const NewtonOptions& o,
   r.message =
       fmt::format("{} after {} Newton steps ({} Krylov iterations): residual {:.2e} (asked {:.1e}), last step {:.1e}",
                   r.flag_name, r.iterations, r.linear_iterations, r.final_residual, o.ftol, r.last_step);
-  if (*flag_meaning(r.flag) != '\0') r.message += fmt::format(": {}", flag_meaning(r.flag));
+  if (*detail::kinsol_flag_meaning(r.flag) != '\0')
+    r.message += fmt::format(": {}", detail::kinsol_flag_meaning(r.flag));
   if (!s.kinsol_message.empty()) r.message += fmt::format(" [KINSOL {}]", s.kinsol_message);
   long lin_flag = 0;
   if (KINGetLastLinFlag(s.mem, &lin_flag) == KIN_SUCCESS && lin_flag != 0) {
