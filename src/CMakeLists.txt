@@ -57,7 +57,8 @@ aerohopf_module(flow
 aerohopf_module(stability
   SOURCES stability/dynamical_system.cpp stability/shifted_lu.cpp stability/eigen_start.cpp stability/newton_krylov.cpp
           stability/kinsol_flags.cpp stability/steady_state.cpp stability/hopf_operator.cpp stability/hopf_solver.cpp
-          stability/hopf_bracket.cpp stability/hopf_continuation.cpp
+          stability/hopf_bracket.cpp stability/hopf_continuation.cpp stability/hopf_extended.cpp
+          stability/hopf_sequenced.cpp
   PUBLIC_DEPS aerohopf::linalg aerohopf::sundials
   PRIVATE_DEPS ${AEROHOPF_UMFPACK_LIBRARIES})
 target_include_directories(aerohopf_stability PRIVATE ${AEROHOPF_KLU_INCLUDE_DIR})
