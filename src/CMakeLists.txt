@@ -7,7 +7,7 @@ aerohopf_module(grid
   SOURCES grid/transform.cpp grid/block.cpp grid/multiblock.cpp grid/metrics.cpp grid/quality.cpp
           grid/exchange.cpp grid/split.cpp grid/section.cpp grid/o_section.cpp
           grid/aerofoil_slab.cpp grid/agard_wing.cpp grid/grid_options.cpp
-          grid/plot3d.cpp grid/vtk.cpp grid/boundary_file.cpp
+          grid/plot3d.cpp grid/plot3d_read.cpp grid/vtk.cpp grid/boundary_file.cpp
   PUBLIC_DEPS aerohopf::core)
 # The section ordinates, from data/sections/ (cmake/SectionTables.cmake).
 include(${PROJECT_SOURCE_DIR}/cmake/SectionTables.cmake)
