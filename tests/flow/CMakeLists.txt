@@ -1,4 +1,4 @@
-aerohopf_test(test_flow_fluxes unit test_fluxes.cpp)
+aerohopf_test(test_flow_fluxes unit test_fluxes.cpp test_flux_derivatives.cpp)
 aerohopf_test(test_flow_geometry unit test_geometry_gcl.cpp)
 aerohopf_test(test_flow_jacobian unit test_jacobian.cpp)
 aerohopf_test(test_flow_steady verification test_steady_verification.cpp)
