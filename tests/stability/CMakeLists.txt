@@ -5,7 +5,8 @@ aerohopf_test(test_stability_hopf_failures unit test_hopf_failures.cpp)
 aerohopf_test(test_stability_steady_state verification test_steady_state.cpp)
 aerohopf_test(test_stability_typical_section verification test_typical_section.cpp)
 aerohopf_test(test_stability_hopf_bracket verification test_hopf_bracket.cpp)
-aerohopf_test(test_stability_hopf_continuation verification test_hopf_continuation.cpp)
+aerohopf_test(test_stability_hopf_continuation verification test_hopf_continuation.cpp
+              test_hopf_continuation_fold.cpp)
 aerohopf_test(test_stability_hopf_full_cfd verification test_hopf_full_cfd.cpp)
 
 # The user-facing example, built against an installed aerohopf (as tests/install does).
