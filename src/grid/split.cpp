@@ -31,17 +31,10 @@ std::pair<int, int> own_index_for_donor(const Patch& p, int ddir, int s) {
   return {-1, 0};
 }
 
-}  // namespace
-
-int split_block(MultiBlockGrid& g, int b, int dir, int s, const std::string& suffix) {
-  const Block orig = g.blocks[b];
-  const Ijk np = orig.n_points();
-  AEROHOPF_CHECK(s > 0 && s < np[dir] - 1, "cannot split block '{}' at index {} along direction {}", orig.name(), s,
-                 dir);
-  const int nb = static_cast<int>(g.blocks.size());
-
-  // 1. Cut every connection that points at b so that each piece lies on one side of s, and
-  //    retarget it. This includes b's own self-connections, whose donor is b.
+/// Cuts every connection of blocks 0..nb-1 that points at b so that each piece lies on one side
+/// of donor index s along dir, and retargets the pieces beyond s to block nb (b's upper half).
+/// This includes b's own self-connections, whose donor is b.
+void retarget_connections(MultiBlockGrid& g, int b, int dir, int s, int nb) {
   for (int bi = 0; bi < nb; ++bi) {
     std::vector<Patch> out;
     for (const auto& p : g.blocks[bi].patches()) {
@@ -61,6 +54,19 @@ int split_block(MultiBlockGrid& g, int b, int dir, int s, const std::string& suf
     }
     g.blocks[bi].patches() = out;
   }
+}
+
+}  // namespace
+
+int split_block(MultiBlockGrid& g, int b, int dir, int s, const std::string& suffix) {
+  const Block orig = g.blocks[b];
+  const Ijk np = orig.n_points();
+  AEROHOPF_CHECK(s > 0 && s < np[dir] - 1, "cannot split block '{}' at index {} along direction {}", orig.name(), s,
+                 dir);
+  const int nb = static_cast<int>(g.blocks.size());
+
+  // 1. Cut and retarget every connection that points at b.
+  retarget_connections(g, b, dir, s, nb);
 
   // 2. Split the points and b's own patches.
   Ijk na = np, nhi = np;

@@ -92,6 +92,26 @@ void check_input(const DynamicalSystem& sys, const std::vector<double>& p, const
                  g.P1.size(), g.P2.size(), g.q.size(), n);
 }
 
+// solve_hopf's attempts in order: full Newton steps, then (HopfOptions::retry) a line search with
+// the setup refreshed every step at retry_level.
+std::vector<Attempt> attempt_ladder(const HopfOptions& options) {
+  // KINSOL stops at ftol: the step to 1e-3 ftol that it would take next is at the round-off floor
+  // (AGARD coarse M 0.96: 3.7e-13 -> 1.6e-13 for 98 of the solve's 259 GMRES iterations); a last
+  // step above step_tol is caught by solve_hopf's Newton (continued past stalls).
+  NewtonOptions newton = options.newton;
+  newton.stop_at_ftol = true;
+  std::vector<Attempt> ladder{{newton, options.preconditioner_level, "full Newton steps"}};
+  if (options.retry) {
+    Attempt a{newton, options.retry_level,
+              options.retry_level == JacobianLevel::Exact ? "line search, exact shifted solver refreshed every step"
+                                                          : "line search, preconditioner refreshed every step"};
+    a.newton.line_search = true;
+    a.newton.max_setup_calls = 1;
+    ladder.push_back(a);
+  }
+  return ladder;
+}
+
 }  // namespace
 
 HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const HopfGuess& guess,
@@ -109,20 +129,7 @@ HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const H
       return out;
     }
   }
-  // KINSOL stops at ftol: the step to 1e-3 ftol that it would take next is at the round-off floor
-  // (AGARD coarse M 0.96: 3.7e-13 -> 1.6e-13 for 98 of the solve's 259 GMRES iterations); a last
-  // step above step_tol is caught below and continued.
-  NewtonOptions newton = options.newton;
-  newton.stop_at_ftol = true;
-  std::vector<Attempt> ladder{{newton, options.preconditioner_level, "full Newton steps"}};
-  if (options.retry) {
-    Attempt a{newton, options.retry_level,
-              options.retry_level == JacobianLevel::Exact ? "line search, exact shifted solver refreshed every step"
-                                                          : "line search, preconditioner refreshed every step"};
-    a.newton.line_search = true;
-    a.newton.max_setup_calls = 1;
-    ladder.push_back(a);
-  }
+  const std::vector<Attempt> ladder = attempt_ladder(options);
   std::string reasons;
   for (const auto& att : ladder) {
     ++out.attempts;
