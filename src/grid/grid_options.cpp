@@ -71,6 +71,7 @@ void read_o_params(const Section& s, OGridParams& o, bool by_preset) {
 
 }  // namespace
 
+// Kept whole: the [grid] keys as one list, in the order docs/case_file.md shows them.
 const TableSchema& grid_schema() {
   static const TableSchema t = [] {
     const AgardWingParams w;

@@ -286,6 +286,7 @@ void ShiftedMultigrid<B>::factor(std::complex<double> sigma) {
   failed_level_ = -1;
 }
 
+// Kept whole: one level of the cycle, its defect and smoother lambdas on that level's work buffers.
 template <int B>
 void ShiftedMultigrid<B>::cycle(int l, const double* r_re, const double* r_im, double* z_re, double* z_im,
                                 Work& work) const {

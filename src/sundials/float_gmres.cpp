@@ -181,6 +181,8 @@ bool back_substitute(FloatGmres& c, int l) {
   return true;
 }
 
+// Kept whole, as SPGMR's solve: the restarts and the Arnoldi loop share the basis, the Givens
+// rotations and the early returns of a SUNLS flag.
 int solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, realtype delta) {
   FloatGmres& c = content(s);
   const bool zero_guess = c.zero_guess;
