@@ -75,6 +75,206 @@ std::vector<double> difference_tangent(const Solve& equilibrium, const std::vect
   return wh;
 }
 
+// One run of the sequenced corrector: the iterates with their equilibria, the equilibrium's
+// tangents in the two parameters (kept from step to step as the next GMRES's initial guesses),
+// the step counts and the outcome so far.
+class SequencedCorrector {
+ public:
+  SequencedCorrector(const DynamicalSystem& sys, const std::vector<double>& p0, const ContinuationOptions& o,
+                     const std::vector<double>& q, Roles r, const Coords& weight)
+      : sys_(sys), p0_(p0), o_(o), no_(o.hopf.newton), q_(q), r_(r), weight_(weight), n_(sys.size()) {}
+  Outcome run(Point pt);
+
+ private:
+  struct Iterate {
+    Point pt;  // its w the equilibrium at its (lambda, mu) once evaluated
+    std::unique_ptr<Extended> ex;
+    std::vector<double> x, f;
+    double norm = 0.0;
+  };
+  std::vector<double> params(const Point& c) const {
+    std::vector<double> p = p0_;
+    p[o_.k_lambda] = c.lambda;
+    p[o_.k_mu] = c.mu;
+    return p;
+  }
+  bool solve(std::vector<double>& w, const std::vector<double>& p, int step, std::string& why) const {
+    return o_.equilibrium ? o_.equilibrium(w, p, step, why) : default_equilibrium(sys_, w, p, why);
+  }
+  bool evaluate(Iterate& c, int step);
+  void update_tangents(const Iterate& cur, int it);
+  std::vector<double> newton_step(Iterate& cur, int it);
+  bool line_search(Iterate& cur, const std::vector<double>& dx, int it);
+
+  const DynamicalSystem& sys_;
+  const std::vector<double>& p0_;
+  const ContinuationOptions& o_;
+  const NewtonOptions& no_;
+  const std::vector<double>& q_;
+  Roles r_;
+  const Coords& weight_;
+  std::size_t n_;
+  std::vector<double> x_ref_, z_b_, z_op_;
+  long steps_ = 0, krylov_ = 0;
+  bool gmres_stalled_ = false;
+  Outcome out_;
+};
+
+// The equilibrium at c's parameters from c.w, and the extended residual about it.
+bool SequencedCorrector::evaluate(Iterate& c, int step) {
+  std::string why;
+  if (!solve(c.pt.w, params(c.pt), step, why)) {
+    out_.why = fmt::format("sequenced corrector, step {}: the equilibrium at lambda = {:.6g}, mu = {:.6g} failed: {}",
+                           step + 1, c.pt.lambda, c.pt.mu, why);
+    return false;
+  }
+  c.ex = std::make_unique<Extended>(sys_, p0_, c.pt, q_, o_, r_);
+  c.x = c.ex->pack(c.pt, q_);
+  const std::size_t nx = c.x.size();
+  if (x_ref_.empty()) x_ref_ = c.x;
+  c.ex->set_constraint(weight_, x_ref_);
+  c.f.assign(nx, 0.0);
+  c.ex->residual(c.x.data(), c.f.data());
+  const std::vector<double>& fs = extended_newton(no_, nx - 1).f_scale;
+  c.norm = 0.0;
+  for (std::size_t i = 0; i < nx; ++i) c.norm = std::max(c.norm, std::abs(c.f[i]) * (fs.size() == nx ? fs[i] : 1.0));
+  if (!std::isfinite(c.norm)) {
+    out_.why =
+        fmt::format("sequenced corrector, step {}: the Hopf residual is not finite at lambda = {:.6g}, mu = {:.6g}",
+                    step + 1, c.pt.lambda, c.pt.mu);
+    return false;
+  }
+  return true;
+}
+
+// The equilibrium's tangents in the two parameters at cur (z_b_, z_op_; empty for a parameter R
+// does not depend on): GMRES from the last ones, by differences of equilibria once GMRES stalls.
+void SequencedCorrector::update_tangents(const Iterate& cur, int it) {
+  const std::vector<double> p = params(cur.pt);
+  const std::vector<double>& w = cur.pt.w;
+  std::vector<double> rb(n_), ro(n_);
+  sys_.param_derivative(w.data(), p, r_.k_border, rb.data());
+  sys_.param_derivative(w.data(), p, r_.k_op, ro.data());
+  // A parameter whose R_p moves R by less than the equilibrium's own residual over a unit
+  // relative change (|R_p| (1 + |p|) <= ||R(w)||) has no tangent worth the name: e.g. mu at a
+  // symmetric rest state, where R_mu is the round-off of the generalized forces (1e-11 on AGARD).
+  std::vector<double> r0(n_);
+  sys_.rhs(w.data(), p, r0.data());
+  const double level = std::max(1e-14 * std::max({1.0, max_abs(rb), max_abs(ro)}), max_abs(r0));
+  const double floor_b = level / (1.0 + std::abs(p[r_.k_border])), floor_op = level / (1.0 + std::abs(p[r_.k_op]));
+  std::unique_ptr<ShiftedSolver> a0;  // GMRES's preconditioner, built only if a tangent needs it
+  const auto solver = [this](std::vector<double>& wh, const std::vector<double>& ph, int step, std::string& why) {
+    return solve(wh, ph, step, why);
+  };
+  const auto tangent = [&](std::vector<double> rp, double floor, std::size_t k, std::vector<double> z) {
+    if (!(max_abs(rp) > floor)) return std::vector<double>();
+    if (!gmres_stalled_) {
+      try {
+        if (!a0) a0 = sys_.shifted_solver(w.data(), p, 0.0, o_.hopf.preconditioner_level);
+        return equilibrium_tangent(sys_, w, p, std::move(rp), floor, a0.get(), o_.tangent_tol, krylov_, z);
+      } catch (const Error&) {
+        gmres_stalled_ = true;  // and so for the rest of this corrector
+      }
+    }
+    return difference_tangent(solver, w, p, k, z, it + 1);
+  };
+  z_b_ = tangent(std::move(rb), floor_b, r_.k_border, std::move(z_b_));
+  z_op_ = tangent(std::move(ro), floor_op, r_.k_op, std::move(z_op_));
+}
+
+// The Newton step dx at cur by GMRES on the extended system, its parameter columns the total
+// derivatives through the equilibrium's tangents (what they do to the eigenvector rows).
+std::vector<double> SequencedCorrector::newton_step(Iterate& cur, int it) {
+  Extended& ex = *cur.ex;
+  const std::size_t nx = cur.x.size();
+  const auto rows = [&](const std::vector<double>& z) {
+    std::vector<double> c;
+    if (z.empty()) return c;
+    c.assign(nx, 0.0);
+    ex.state_derivative(cur.x.data(), z.data(), c.data(), c.data() + n_);
+    return c;
+  };
+  ex.add_to_border_column(rows(z_b_));
+  if (!z_op_.empty()) ex.add_to_op_column(rows(z_op_));
+  ex.setup(cur.x.data());
+  sun::Context ctx;
+  sun::KrylovOptions ko;
+  ko.restart = no_.krylov_dim;
+  ko.max_iters = no_.krylov_dim * (no_.max_restarts + 1);
+  ko.rel_tol = no_.forcing == NewtonOptions::Forcing::Constant ? no_.eta : 1e-4;
+  sun::KrylovSolver gmres(ctx, static_cast<sun::index>(nx), ko);
+  const sun::KrylovSolver::Apply apply = [&](const double* v, double* jv) { ex.jacobian_times(cur.x.data(), v, jv); };
+  const sun::KrylovSolver::Apply pre = [&](const double* rr, double* z) { ex.precondition(rr, z); };
+  std::vector<double> dx(nx, 0.0), b(nx);
+  for (std::size_t i = 0; i < nx; ++i) b[i] = -cur.f[i];
+  const sun::KrylovResult res = gmres.solve(apply, pre, b.data(), dx.data());
+  krylov_ += res.iterations;
+  ++steps_;
+  if (!res.converged && !(res.final_residual < 0.5 * res.initial_residual))
+    fail("sequenced corrector, step {}: GMRES made no progress ({})", it + 1, res.message);
+  return dx;
+}
+
+// Backtracking: x + t dx with the equilibrium moved along its tangents, t = 1, 1/2, 1/4, 1/8.
+// cur becomes the first trial that reduces the scaled residual; false if none does (out_ says why).
+bool SequencedCorrector::line_search(Iterate& cur, const std::vector<double>& dx, int it) {
+  const std::size_t nx = cur.x.size();
+  double t = 1.0;
+  for (int ls = 0;; ++ls, t *= 0.5) {
+    Iterate trial;
+    std::vector<double> xt = cur.x;
+    for (std::size_t i = 0; i < nx; ++i) xt[i] += t * dx[i];
+    trial.pt = cur.ex->unpack(xt);
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (!z_op_.empty()) trial.pt.w[i] += t * z_op_[i] * dx[nx - 3];
+      if (!z_b_.empty()) trial.pt.w[i] += t * z_b_[i] * dx[nx - 1];
+    }
+    const bool ok = evaluate(trial, it + 1);
+    if (ok && trial.norm < (1.0 - 1e-4 * t) * cur.norm) {
+      cur = std::move(trial);
+      return true;
+    }
+    if (ls == 3) {
+      if (ok)
+        out_.why = fmt::format(
+            "sequenced corrector, step {}: no step of the line search (down to t = {}) reduced "
+            "the scaled Hopf residual {:.2e}",
+            it + 1, t, cur.norm);
+      return false;
+    }
+  }
+}
+
+Outcome SequencedCorrector::run(Point pt) {
+  try {
+    Iterate cur;
+    cur.pt = std::move(pt);
+    if (!evaluate(cur, 0)) return out_;
+    for (int it = 0;; ++it) {
+      if (cur.norm <= no_.ftol) {
+        out_.pt = cur.ex->unpack(cur.x);
+        out_.pt.newton_steps = steps_;
+        out_.pt.linear_iterations = krylov_;
+        out_.why = verify(sys_, p0_, o_, out_.pt);
+        out_.ok = out_.why.empty();
+        return out_;
+      }
+      if (it >= no_.max_iters) {
+        out_.why =
+            fmt::format("sequenced corrector: no convergence in {} steps (scaled Hopf residual {:.2e} > ftol {:.1e})",
+                        it, cur.norm, no_.ftol);
+        return out_;
+      }
+      update_tangents(cur, it);
+      const std::vector<double> dx = newton_step(cur, it);
+      if (!line_search(cur, dx, it)) return out_;
+    }
+  } catch (const Error& e) {
+    out_.why = e.what();
+  }
+  return out_;
+}
+
 }  // namespace
 
 // The sequenced corrector from pt: at each step the equilibrium at (lambda, mu) first, then one
@@ -85,160 +285,7 @@ std::vector<double> difference_tangent(const Solve& equilibrium, const std::vect
 // Never throws for a failed solve.
 Outcome correct_sequenced(const DynamicalSystem& sys, const std::vector<double>& p0, const ContinuationOptions& o,
                           Point pt, const std::vector<double>& q, Roles r, const Coords& weight) {
-  Outcome out;
-  const NewtonOptions& no = o.hopf.newton;
-  const std::size_t n = sys.size();
-  std::vector<double> x_ref, z_b, z_op;
-  long steps = 0, krylov = 0;
-  struct Iterate {
-    Point pt;  // its w the equilibrium at its (lambda, mu) once evaluated
-    std::unique_ptr<Extended> ex;
-    std::vector<double> x, f;
-    double norm = 0.0;
-  };
-  const auto params = [&](const Point& c) {
-    std::vector<double> p = p0;
-    p[o.k_lambda] = c.lambda;
-    p[o.k_mu] = c.mu;
-    return p;
-  };
-  const auto solve = [&](std::vector<double>& w, const std::vector<double>& p, int step, std::string& why) {
-    return o.equilibrium ? o.equilibrium(w, p, step, why) : default_equilibrium(sys, w, p, why);
-  };
-  bool gmres_stalled = false;
-  // The equilibrium at c's parameters from c.w, and the extended residual about it.
-  const auto evaluate = [&](Iterate& c, int step) {
-    std::string why;
-    if (!solve(c.pt.w, params(c.pt), step, why)) {
-      out.why = fmt::format("sequenced corrector, step {}: the equilibrium at lambda = {:.6g}, mu = {:.6g} failed: {}",
-                            step + 1, c.pt.lambda, c.pt.mu, why);
-      return false;
-    }
-    c.ex = std::make_unique<Extended>(sys, p0, c.pt, q, o, r);
-    c.x = c.ex->pack(c.pt, q);
-    const std::size_t nx = c.x.size();
-    if (x_ref.empty()) x_ref = c.x;
-    c.ex->set_constraint(weight, x_ref);
-    c.f.assign(nx, 0.0);
-    c.ex->residual(c.x.data(), c.f.data());
-    const std::vector<double>& fs = extended_newton(no, nx - 1).f_scale;
-    c.norm = 0.0;
-    for (std::size_t i = 0; i < nx; ++i) c.norm = std::max(c.norm, std::abs(c.f[i]) * (fs.size() == nx ? fs[i] : 1.0));
-    if (!std::isfinite(c.norm)) {
-      out.why =
-          fmt::format("sequenced corrector, step {}: the Hopf residual is not finite at lambda = {:.6g}, mu = {:.6g}",
-                      step + 1, c.pt.lambda, c.pt.mu);
-      return false;
-    }
-    return true;
-  };
-  try {
-    Iterate cur;
-    cur.pt = std::move(pt);
-    if (!evaluate(cur, 0)) return out;
-    for (int it = 0;; ++it) {
-      Extended& ex = *cur.ex;
-      const std::size_t nx = cur.x.size();
-      if (cur.norm <= no.ftol) {
-        out.pt = ex.unpack(cur.x);
-        out.pt.newton_steps = steps;
-        out.pt.linear_iterations = krylov;
-        out.why = verify(sys, p0, o, out.pt);
-        out.ok = out.why.empty();
-        return out;
-      }
-      if (it >= no.max_iters) {
-        out.why =
-            fmt::format("sequenced corrector: no convergence in {} steps (scaled Hopf residual {:.2e} > ftol {:.1e})",
-                        it, cur.norm, no.ftol);
-        return out;
-      }
-      // The equilibrium's tangents in the two parameters, and what they do to the eigenvector rows.
-      const std::vector<double> p = params(cur.pt);
-      const std::vector<double>& w = cur.pt.w;
-      std::vector<double> rb(n), ro(n);
-      sys.param_derivative(w.data(), p, r.k_border, rb.data());
-      sys.param_derivative(w.data(), p, r.k_op, ro.data());
-      // A parameter whose R_p moves R by less than the equilibrium's own residual over a unit
-      // relative change (|R_p| (1 + |p|) <= ||R(w)||) has no tangent worth the name: e.g. mu at a
-      // symmetric rest state, where R_mu is the round-off of the generalized forces (1e-11 on AGARD).
-      std::vector<double> r0(n);
-      sys.rhs(w.data(), p, r0.data());
-      const double level = std::max(1e-14 * std::max({1.0, max_abs(rb), max_abs(ro)}), max_abs(r0));
-      const double floor_b = level / (1.0 + std::abs(p[r.k_border])), floor_op = level / (1.0 + std::abs(p[r.k_op]));
-      std::unique_ptr<ShiftedSolver> a0;  // GMRES's preconditioner, built only if a tangent needs it
-      const auto tangent = [&](std::vector<double> rp, double floor, std::size_t k, std::vector<double> z) {
-        if (!(max_abs(rp) > floor)) return std::vector<double>();
-        if (!gmres_stalled) {
-          try {
-            if (!a0) a0 = sys.shifted_solver(w.data(), p, 0.0, o.hopf.preconditioner_level);
-            return equilibrium_tangent(sys, w, p, std::move(rp), floor, a0.get(), o.tangent_tol, krylov, z);
-          } catch (const Error&) {
-            gmres_stalled = true;  // and so for the rest of this corrector
-          }
-        }
-        return difference_tangent(solve, w, p, k, z, it + 1);
-      };
-      z_b = tangent(std::move(rb), floor_b, r.k_border, std::move(z_b));
-      z_op = tangent(std::move(ro), floor_op, r.k_op, std::move(z_op));
-      a0.reset();
-      const auto rows = [&](const std::vector<double>& z) {
-        std::vector<double> c;
-        if (z.empty()) return c;
-        c.assign(nx, 0.0);
-        ex.state_derivative(cur.x.data(), z.data(), c.data(), c.data() + n);
-        return c;
-      };
-      ex.add_to_border_column(rows(z_b));
-      if (!z_op.empty()) ex.add_to_op_column(rows(z_op));
-      ex.setup(cur.x.data());
-      sun::Context ctx;
-      sun::KrylovOptions ko;
-      ko.restart = no.krylov_dim;
-      ko.max_iters = no.krylov_dim * (no.max_restarts + 1);
-      ko.rel_tol = no.forcing == NewtonOptions::Forcing::Constant ? no.eta : 1e-4;
-      sun::KrylovSolver gmres(ctx, static_cast<sun::index>(nx), ko);
-      const sun::KrylovSolver::Apply apply = [&](const double* v, double* jv) {
-        ex.jacobian_times(cur.x.data(), v, jv);
-      };
-      const sun::KrylovSolver::Apply pre = [&](const double* rr, double* z) { ex.precondition(rr, z); };
-      std::vector<double> dx(nx, 0.0), b(nx);
-      for (std::size_t i = 0; i < nx; ++i) b[i] = -cur.f[i];
-      const sun::KrylovResult res = gmres.solve(apply, pre, b.data(), dx.data());
-      krylov += res.iterations;
-      ++steps;
-      if (!res.converged && !(res.final_residual < 0.5 * res.initial_residual))
-        fail("sequenced corrector, step {}: GMRES made no progress ({})", it + 1, res.message);
-      // Backtracking: x + t dx with the equilibrium moved along its tangents, t = 1, 1/2, 1/4, 1/8.
-      double t = 1.0;
-      for (int ls = 0;; ++ls, t *= 0.5) {
-        Iterate trial;
-        std::vector<double> xt = cur.x;
-        for (std::size_t i = 0; i < nx; ++i) xt[i] += t * dx[i];
-        trial.pt = ex.unpack(xt);
-        for (std::size_t i = 0; i < n; ++i) {
-          if (!z_op.empty()) trial.pt.w[i] += t * z_op[i] * dx[nx - 3];
-          if (!z_b.empty()) trial.pt.w[i] += t * z_b[i] * dx[nx - 1];
-        }
-        const bool ok = evaluate(trial, it + 1);
-        if (ok && trial.norm < (1.0 - 1e-4 * t) * cur.norm) {
-          cur = std::move(trial);
-          break;
-        }
-        if (ls == 3) {
-          if (ok)
-            out.why = fmt::format(
-                "sequenced corrector, step {}: no step of the line search (down to t = {}) reduced "
-                "the scaled Hopf residual {:.2e}",
-                it + 1, t, cur.norm);
-          return out;
-        }
-      }
-    }
-  } catch (const Error& e) {
-    out.why = e.what();
-  }
-  return out;
+  return SequencedCorrector(sys, p0, o, q, r, weight).run(std::move(pt));
 }
 
 }  // namespace aerohopf::stability::detail
