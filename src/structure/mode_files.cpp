@@ -16,6 +16,7 @@
 #include <ostream>
 #include <regex>
 #include <sstream>
+#include <utility>
 
 namespace aerohopf::structure {
 
@@ -68,32 +69,99 @@ std::ifstream open_or_fail(const std::string& path) {
   return in;
 }
 
+/// The non-blank lines of a file, numbered from 1.
+struct NonBlankLines {
+  explicit NonBlankLines(std::ifstream file) : in(std::move(file)) {}
+  std::ifstream in;
+  std::string line;
+  int lineno = 0;
+  /// The next non-blank line into `line`; false at the end of the file.
+  bool next() {
+    while (std::getline(in, line)) {
+      ++lineno;
+      if (!trim(line).empty()) return true;
+    }
+    return false;
+  }
+};
+
+/// The n rows 'x y z dx dy dz' of a Tecplot zone after its ZONE line: the mode shape. The first
+/// zone's points become m.points; every later zone must repeat them.
+std::vector<Eigen::Vector3d> read_tecplot_zone(const std::string& path, NonBlankLines& lines, std::size_t n,
+                                               const ModeFileUnits& units, ModeSet& m) {
+  const std::string& line = lines.line;
+  const int& lineno = lines.lineno;
+  const bool first = m.shapes.empty();
+  std::vector<double> v;
+  std::vector<Eigen::Vector3d> shape;
+  shape.reserve(std::min<std::size_t>(n, 100000));  // grows with the rows read, not the count declared
+  for (std::size_t p = 0; p < n; ++p) {
+    AEROHOPF_CHECK(lines.next(), "{}:{}: end of file inside zone {} after {} of {} rows", path, lineno,
+                   m.shapes.size() + 1, p, n);
+    AEROHOPF_CHECK(parse_numbers(line, 0, v) && v.size() == 6, "{}:{}: expected 6 numbers 'x y z dx dy dz', got '{}'",
+                   path, lineno, trim(line));
+    const Eigen::Vector3d x = Eigen::Vector3d(v[0], v[1], v[2]) * units.length_m;
+    if (first) {
+      m.points.push_back(x);
+    } else {
+      AEROHOPF_CHECK((x - m.points[p]).norm() <= 1e-6 * units.length_m * (1.0 + x.norm() / units.length_m),
+                     "{}:{}: point {} differs from the same point of the first zone", path, lineno, p + 1);
+    }
+    shape.emplace_back(Eigen::Vector3d(v[3], v[4], v[5]) * units.length_m);
+  }
+  return shape;
+}
+
+/// A comment line t of a CSV mode file: '# frequencies_hz:', '# generalized_masses:' or '# grid:'
+/// and its numbers into m (have_f, have_m: the first two seen); any other comment is skipped.
+void read_csv_header(const std::string& path, int lineno, const std::string& t, ModeSet& m, bool& have_f,
+                     bool& have_m) {
+  const std::string body = trim(t.substr(1));
+  const std::size_t colon = body.find(':');
+  if (colon == std::string::npos) return;
+  const std::string key = trim(body.substr(0, colon)), val = body.substr(colon + 1);
+  if (key != "frequencies_hz" && key != "generalized_masses" && key != "grid") return;
+  AEROHOPF_CHECK(m.points.empty(), "{}:{}: '# {}:' after the first data row (the header lines come first)", path,
+                 lineno, key);
+  std::vector<double> v;
+  AEROHOPF_CHECK(parse_numbers(trim(val), 0, v), "{}:{}: '{}' must be followed by numbers, got '{}'", path, lineno, key,
+                 trim(val));
+  if (key == "frequencies_hz") {
+    m.frequencies_hz = v;
+    have_f = true;
+  } else if (key == "generalized_masses") {
+    m.generalized_masses = v;
+    have_m = true;
+  } else {
+    AEROHOPF_CHECK(v.size() == 2 && v[0] >= 2 && v[1] >= 2 && v[0] <= kMaxModePoints && v[1] <= kMaxModePoints &&
+                       v[0] * v[1] <= kMaxModePoints && v[0] == std::floor(v[0]) && v[1] == std::floor(v[1]),
+                   "{}:{}: '# grid:' needs two integers >= 2 whose product is at most {}", path, lineno,
+                   kMaxModePoints);
+    // Clamped although checked: the conversion may be evaluated ahead of the check, and one out
+    // of range raises the invalid-operation flag (a trap where floating-point traps are on).
+    m.grid_ni = static_cast<int>(std::clamp(v[0], 0.0, kMaxModePoints));
+    m.grid_nj = static_cast<int>(std::clamp(v[1], 0.0, kMaxModePoints));
+  }
+}
+
 }  // namespace
 
 ModeSet read_tecplot_modes(const std::string& path, const ModeFileUnits& units,
                            const std::vector<double>& frequencies_hz, double generalized_mass) {
   AEROHOPF_CHECK(units.length_m > 0 && units.mass_kg > 0, "{}: unit scales must be positive", path);
   AEROHOPF_CHECK(generalized_mass > 0, "{}: generalized mass {} must be positive", path, generalized_mass);
-  std::ifstream in = open_or_fail(path);
-  std::string line;
-  int lineno = 0;
-  auto next_line = [&]() {
-    while (std::getline(in, line)) {
-      ++lineno;
-      if (!trim(line).empty()) return true;
-    }
-    return false;
-  };
-  AEROHOPF_CHECK(next_line(), "{}: empty file", path);  // title
-  AEROHOPF_CHECK(next_line(), "{}:{}: missing the point-count line", path, lineno + 1);
+  NonBlankLines lines(open_or_fail(path));
+  const std::string& line = lines.line;
+  const int& lineno = lines.lineno;
+  AEROHOPF_CHECK(lines.next(), "{}: empty file", path);  // title
+  AEROHOPF_CHECK(lines.next(), "{}:{}: missing the point-count line", path, lineno + 1);
   double count = 0;
   AEROHOPF_CHECK(parse_double(trim(line), count) && count >= 1 && count <= kMaxModePoints && count == std::floor(count),
                  "{}:{}: expected the point count (1 to {}), got '{}'", path, lineno, kMaxModePoints, trim(line));
   const std::size_t n = static_cast<std::size_t>(std::clamp(count, 0.0, kMaxModePoints));  // as for '# grid:' below
   const std::regex zone_re(R"(^\s*ZONE\b.*\bI\s*=\s*(\d+)\s*,?\s*J\s*=\s*(\d+))", std::regex::icase);
   ModeSet m;
-  std::vector<double> v;
-  while (next_line()) {
+  while (lines.next()) {
     std::smatch z;
     AEROHOPF_CHECK(std::regex_search(line, z, zone_re), "{}:{}: expected 'ZONE I = .. J = ..', got '{}'", path, lineno,
                    trim(line));
@@ -109,23 +177,7 @@ ModeSet read_tecplot_modes(const std::string& path, const ModeFileUnits& units,
     }
     AEROHOPF_CHECK(ni == m.grid_ni && nj == m.grid_nj, "{}:{}: zone is {} x {}, the first zone was {} x {}", path,
                    lineno, ni, nj, m.grid_ni, m.grid_nj);
-    std::vector<Eigen::Vector3d> shape;
-    shape.reserve(std::min<std::size_t>(n, 100000));  // grows with the rows read, not the count declared
-    for (std::size_t p = 0; p < n; ++p) {
-      AEROHOPF_CHECK(next_line(), "{}:{}: end of file inside zone {} after {} of {} rows", path, lineno,
-                     m.shapes.size() + 1, p, n);
-      AEROHOPF_CHECK(parse_numbers(line, 0, v) && v.size() == 6, "{}:{}: expected 6 numbers 'x y z dx dy dz', got '{}'",
-                     path, lineno, trim(line));
-      const Eigen::Vector3d x = Eigen::Vector3d(v[0], v[1], v[2]) * units.length_m;
-      if (first) {
-        m.points.push_back(x);
-      } else {
-        AEROHOPF_CHECK((x - m.points[p]).norm() <= 1e-6 * units.length_m * (1.0 + x.norm() / units.length_m),
-                       "{}:{}: point {} differs from the same point of the first zone", path, lineno, p + 1);
-      }
-      shape.emplace_back(Eigen::Vector3d(v[3], v[4], v[5]) * units.length_m);
-    }
-    m.shapes.push_back(std::move(shape));
+    m.shapes.push_back(read_tecplot_zone(path, lines, n, units, m));
   }
   AEROHOPF_CHECK(!m.shapes.empty(), "{}: no ZONE found", path);
   // Zones beyond the frequencies given (Yates' file has an in-plane sixth mode) are dropped.
@@ -148,31 +200,7 @@ ModeSet read_csv_modes(const std::string& path) {
     const std::string t = trim(line);
     if (t.empty()) continue;
     if (t[0] == '#') {
-      const std::string body = trim(t.substr(1));
-      const std::size_t colon = body.find(':');
-      if (colon == std::string::npos) continue;
-      const std::string key = trim(body.substr(0, colon)), val = body.substr(colon + 1);
-      if (key != "frequencies_hz" && key != "generalized_masses" && key != "grid") continue;
-      AEROHOPF_CHECK(m.points.empty(), "{}:{}: '# {}:' after the first data row (the header lines come first)", path,
-                     lineno, key);
-      AEROHOPF_CHECK(parse_numbers(trim(val), 0, v), "{}:{}: '{}' must be followed by numbers, got '{}'", path, lineno,
-                     key, trim(val));
-      if (key == "frequencies_hz") {
-        m.frequencies_hz = v;
-        have_f = true;
-      } else if (key == "generalized_masses") {
-        m.generalized_masses = v;
-        have_m = true;
-      } else {
-        AEROHOPF_CHECK(v.size() == 2 && v[0] >= 2 && v[1] >= 2 && v[0] <= kMaxModePoints && v[1] <= kMaxModePoints &&
-                           v[0] * v[1] <= kMaxModePoints && v[0] == std::floor(v[0]) && v[1] == std::floor(v[1]),
-                       "{}:{}: '# grid:' needs two integers >= 2 whose product is at most {}", path, lineno,
-                       kMaxModePoints);
-        // Clamped although checked: the conversion may be evaluated ahead of the check, and one out
-        // of range raises the invalid-operation flag (a trap where floating-point traps are on).
-        m.grid_ni = static_cast<int>(std::clamp(v[0], 0.0, kMaxModePoints));
-        m.grid_nj = static_cast<int>(std::clamp(v[1], 0.0, kMaxModePoints));
-      }
+      read_csv_header(path, lineno, t, m, have_f, have_m);
       continue;
     }
     AEROHOPF_CHECK(have_f && have_m, "{}:{}: data before the '# frequencies_hz:' and '# generalized_masses:' lines",

@@ -89,6 +89,51 @@ Eigen::Matrix2d rotated_shear(const OrthotropicMaterial& m, double theta) {
   return r.transpose() * Eigen::Vector2d(m.g13_pa, m.g23_pa).asDiagonal() * r;
 }
 
+/// At a Gauss point with shape functions f and inverse Jacobian jinv: the curvatures' matrix bb
+/// (from the rotations), the interpolation nn of (w, beta_x, beta_y), and the point's chord
+/// fraction xc and span station y.
+struct GaussPoint {
+  Eigen::Matrix<double, 3, 12> bb = Eigen::Matrix<double, 3, 12>::Zero();
+  Eigen::Matrix<double, 3, 12> nn = Eigen::Matrix<double, 3, 12>::Zero();
+  double xc = 0.0, y = 0.0;
+};
+
+GaussPoint gauss_point(const Shape& f, const Eigen::Matrix2d& jinv, const std::array<double, 4>& xc,
+                       const std::array<Eigen::Vector2d, 4>& xy) {
+  GaussPoint g;
+  for (std::size_t a = 0; a < 4; ++a) {
+    const Eigen::Vector2d dxy = jinv * Eigen::Vector2d(f.dr[a], f.ds[a]);
+    const Eigen::Index c = static_cast<Eigen::Index>(3 * a);
+    g.bb(0, c + 1) = dxy(0);
+    g.bb(1, c + 2) = dxy(1);
+    g.bb(2, c + 1) = dxy(1);
+    g.bb(2, c + 2) = dxy(0);
+    for (Eigen::Index d = 0; d < 3; ++d) g.nn(d, c + d) = f.n[a];
+    g.xc += f.n[a] * xc[a];
+    g.y += f.n[a] * xy[a](1);
+  }
+  return g;
+}
+
+/// Adds an element's stiffness ke and mass me to the triplets kt, mt of the free dofs (w, beta_x,
+/// beta_y of its 4 nodes; the clamped ones left out).
+void scatter(const PlateFeModel& model, const std::array<int, 4>& nodes, const Mat12& ke, const Mat12& me,
+             std::vector<Eigen::Triplet<double>>& kt, std::vector<Eigen::Triplet<double>>& mt) {
+  for (std::size_t a = 0; a < 4; ++a)
+    for (int da = 0; da < 3; ++da) {
+      const int fa = model.free_index(nodes[a], da);
+      if (fa < 0) continue;
+      for (std::size_t b = 0; b < 4; ++b)
+        for (int db = 0; db < 3; ++db) {
+          const int fb = model.free_index(nodes[b], db);
+          if (fb < 0) continue;
+          const Eigen::Index ra = static_cast<Eigen::Index>(3 * a) + da, cb = static_cast<Eigen::Index>(3 * b) + db;
+          kt.emplace_back(fa, fb, ke(ra, cb));
+          mt.emplace_back(fa, fb, me(ra, cb));
+        }
+    }
+}
+
 }  // namespace
 
 double Planform::chord(double y) const { return root_chord_m + (tip_chord_m - root_chord_m) * y / semispan_m; }
@@ -191,45 +236,20 @@ void PlateFeModel::assemble() {
           const double det = jac.determinant();
           AEROHOPF_CHECK(det > 0, "plate FE: element ({}, {}) is inverted or degenerate", i, j);
           const Eigen::Matrix2d jinv = jac.inverse();
-          double xg = 0.0, yg = 0.0;
-          Eigen::Matrix<double, 3, 12> bb = Eigen::Matrix<double, 3, 12>::Zero();
-          Eigen::Matrix<double, 3, 12> nn = Eigen::Matrix<double, 3, 12>::Zero();
-          for (std::size_t a = 0; a < 4; ++a) {
-            const Eigen::Vector2d dxy = jinv * Eigen::Vector2d(f.dr[a], f.ds[a]);
-            const Eigen::Index c = static_cast<Eigen::Index>(3 * a);
-            bb(0, c + 1) = dxy(0);
-            bb(1, c + 2) = dxy(1);
-            bb(2, c + 1) = dxy(1);
-            bb(2, c + 2) = dxy(0);
-            for (Eigen::Index d = 0; d < 3; ++d) nn(d, c + d) = f.n[a];
-            xg += f.n[a] * xc[a];
-            yg += f.n[a] * xy[a](1);
-          }
+          const GaussPoint gq = gauss_point(f, jinv, xc, xy);
           Eigen::Matrix<double, 2, 12> bcov;
           bcov.row(0) = 0.5 * (1.0 + s) * ga + 0.5 * (1.0 - s) * gc;
           bcov.row(1) = 0.5 * (1.0 + r) * gd + 0.5 * (1.0 - r) * gb;
           const Eigen::Matrix<double, 2, 12> bs = jinv * bcov;
-          const double t = thickness(xg, yg);
+          const double t = thickness(gq.xc, gq.y);
           const double w = gw[p] * gw[q] * det;
-          ke += w * (t * t * t / 12.0 * bb.transpose() * qbar * bb + t * bs.transpose() * gbar * bs);
+          ke += w * (t * t * t / 12.0 * gq.bb.transpose() * qbar * gq.bb + t * bs.transpose() * gbar * bs);
           const Eigen::Vector3d inertia(rho * t, rho * t * t * t / 12.0, rho * t * t * t / 12.0);
-          me += w * nn.transpose() * inertia.asDiagonal() * nn;
+          me += w * gq.nn.transpose() * inertia.asDiagonal() * gq.nn;
           total_mass_ += w * rho * t;
         }
       }
-      for (std::size_t a = 0; a < 4; ++a)
-        for (int da = 0; da < 3; ++da) {
-          const int fa = free_index(nodes[a], da);
-          if (fa < 0) continue;
-          for (std::size_t b = 0; b < 4; ++b)
-            for (int db = 0; db < 3; ++db) {
-              const int fb = free_index(nodes[b], db);
-              if (fb < 0) continue;
-              const Eigen::Index ra = static_cast<Eigen::Index>(3 * a) + da, cb = static_cast<Eigen::Index>(3 * b) + db;
-              kt.emplace_back(fa, fb, ke(ra, cb));
-              mt.emplace_back(fa, fb, me(ra, cb));
-            }
-        }
+      scatter(*this, nodes, ke, me, kt, mt);
     }
   }
   const Eigen::Index n = std::count_if(free_.begin(), free_.end(), [](int f) { return f >= 0; });
