@@ -147,6 +147,67 @@ void refine_crossing(const AeroelasticDynamics& dyn, const AeroTransfer& H, cons
   }
 }
 
+// The first branch whose Re lambda changes sign (either way) from prev to pt, and t_first, where
+// in the interval its linear interpolation crosses; -1 (t_first unchanged) if none.
+int first_crossing(const PkSweepPoint& prev, const PkSweepPoint& pt, std::size_t branches, double& t_first) {
+  int branch = -1;
+  for (std::size_t b = 0; b < branches; ++b) {
+    const auto &e0 = prev.branches[b], &e1 = pt.branches[b];
+    if (!e0.converged || !e1.converged || (e0.lambda.real() < 0.0) == (e1.lambda.real() < 0.0)) continue;
+    const double t = -e0.lambda.real() / (e1.lambda.real() - e0.lambda.real());
+    if (t < t_first) {
+      t_first = t;
+      branch = static_cast<int>(b);
+    }
+  }
+  return branch;
+}
+
+// Illinois regula falsi on Re lambda(v) of branch b between the sweep points prev and pt: x and e
+// (on entry the end nearer the crossing, t_first < 0.5: prev) become the crossing and its
+// eigenvalue, p[k] the last value tried; false, with why, if an eigenvalue does not converge.
+bool illinois_crossing(const AeroelasticDynamics& dyn, const AeroTransfer& H, std::vector<double>& p, std::size_t k,
+                       const PkOptions& o, const PkSweepPoint& prev, const PkSweepPoint& pt, std::size_t b,
+                       double t_first, double& x, PkEigenvalue& e, std::string& why) {
+  double x0 = prev.value, f0 = prev.branches[b].lambda.real(), x1 = pt.value, f1 = pt.branches[b].lambda.real();
+  double omega = t_first < 0.5 ? prev.branches[b].lambda.imag() : pt.branches[b].lambda.imag();
+  for (int it = 0; it < 100 && std::abs(e.lambda.real()) > 1e-13 && std::abs(x1 - x0) > 1e-13 * std::abs(x1); ++it) {
+    x = x1 - f1 * (x1 - x0) / (f1 - f0);
+    p[k] = x;
+    const auto [Js, F] = structure_matrices(dyn, p);
+    e = pk_eigenvalue(H, Js, F, omega, o);
+    if (!e.converged) {
+      why =
+          fmt::format("refining the crossing of branch {} at {} = {:.8g}: {}", b + 1, dyn.param_name(k), x, e.message);
+      return false;
+    }
+    omega = e.lambda.imag();
+    const double f = e.lambda.real();
+    if ((f < 0.0) != (f1 < 0.0)) {
+      x0 = x1;
+      f0 = f1;
+    } else {
+      f0 *= 0.5;
+    }
+    x1 = x;
+    f1 = f;
+  }
+  return true;
+}
+
+// The Hopf guess at the crossing (x, e): [x_f; x_s] with the flow's response to the structural
+// eigenvector, about w0.
+stability::HopfGuess pk_hopf_guess(const AeroelasticDynamics& dyn, const AeroTransfer& H, const PkEigenvalue& e,
+                                   const std::vector<double>& w0, double x) {
+  const Eigen::VectorXcd xf = H.flow_response(e.lambda.imag(), e.xs);
+  stability::RitzPair pair;
+  pair.value = e.lambda;
+  pair.vector.resize(static_cast<Eigen::Index>(dyn.size()));
+  pair.vector << xf, e.xs;
+  pair.vector.normalize();
+  return stability::make_hopf_guess(pair, w0, x);
+}
+
 }  // namespace
 
 PkStart pk_hopf_start(const AeroelasticDynamics& dyn, const AeroTransfer& H, const std::vector<double>& w0,
@@ -183,57 +244,18 @@ PkStart pk_hopf_start(const AeroelasticDynamics& dyn, const AeroTransfer& H, con
     for (std::size_t b = 0; b < starts.size(); ++b)
       if (pt.branches[b].converged) starts[b] = pt.branches[b].lambda.imag();
     if (i == 0) continue;
-    // The first branch to change sign in this interval (either way).
     const PkSweepPoint& prev = out.sweep[i - 1];
     double t_first = 2.0;
-    for (std::size_t b = 0; b < starts.size(); ++b) {
-      const auto &e0 = prev.branches[b], &e1 = pt.branches[b];
-      if (!e0.converged || !e1.converged || (e0.lambda.real() < 0.0) == (e1.lambda.real() < 0.0)) continue;
-      const double t = -e0.lambda.real() / (e1.lambda.real() - e0.lambda.real());
-      if (t < t_first) {
-        t_first = t;
-        out.branch = static_cast<int>(b);
-      }
-    }
+    out.branch = first_crossing(prev, pt, starts.size(), t_first);
     if (out.branch < 0) continue;
-    // Illinois regula falsi on Re lambda(v) of that branch.
     const std::size_t b = static_cast<std::size_t>(out.branch);
-    double x0 = prev.value, f0 = prev.branches[b].lambda.real(), x1 = pt.value, f1 = pt.branches[b].lambda.real();
-    double omega = t_first < 0.5 ? prev.branches[b].lambda.imag() : pt.branches[b].lambda.imag();
     PkEigenvalue e = t_first < 0.5 ? prev.branches[b] : pt.branches[b];
-    double x = t_first < 0.5 ? x0 : x1;
-    for (int it = 0; it < 100 && std::abs(e.lambda.real()) > 1e-13 && std::abs(x1 - x0) > 1e-13 * std::abs(x1); ++it) {
-      x = x1 - f1 * (x1 - x0) / (f1 - f0);
-      p[k] = x;
-      const auto [Js, F] = structure_matrices(dyn, p);
-      e = pk_eigenvalue(H, Js, F, omega, o);
-      if (!e.converged) {
-        out.message = fmt::format("refining the crossing of branch {} at {} = {:.8g}: {}", b + 1, dyn.param_name(k), x,
-                                  e.message);
-        return out;
-      }
-      omega = e.lambda.imag();
-      const double f = e.lambda.real();
-      if ((f < 0.0) != (f1 < 0.0)) {
-        x0 = x1;
-        f0 = f1;
-      } else {
-        f0 *= 0.5;
-      }
-      x1 = x;
-      f1 = f;
-    }
+    double x = t_first < 0.5 ? prev.value : pt.value;
+    if (!illinois_crossing(dyn, H, p, k, o, prev, pt, b, t_first, x, e, out.message)) return out;
     out.interpolated_value = x;
     out.interpolated_omega = e.lambda.imag();
     if (o.refine_evaluations > 0) refine_crossing(dyn, H, p, k, o, x, e, out.refine_evaluations);
-    // The Hopf guess: [x_f; x_s] with the flow's response to the structural eigenvector.
-    const Eigen::VectorXcd xf = H.flow_response(e.lambda.imag(), e.xs);
-    stability::RitzPair pair;
-    pair.value = e.lambda;
-    pair.vector.resize(static_cast<Eigen::Index>(dyn.size()));
-    pair.vector << xf, e.xs;
-    pair.vector.normalize();
-    out.guess = stability::make_hopf_guess(pair, w0, x);
+    out.guess = pk_hopf_guess(dyn, H, e, w0, x);
     out.found = true;
     return out;
   }
