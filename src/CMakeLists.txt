@@ -7,7 +7,7 @@ aerohopf_module(grid
   SOURCES grid/transform.cpp grid/block.cpp grid/multiblock.cpp grid/metrics.cpp grid/quality.cpp
           grid/exchange.cpp grid/split.cpp grid/section.cpp grid/o_section.cpp
           grid/aerofoil_slab.cpp grid/agard_wing.cpp grid/grid_options.cpp
-          grid/plot3d.cpp grid/vtk.cpp grid/boundary_file.cpp
+          grid/plot3d.cpp grid/plot3d_read.cpp grid/vtk.cpp grid/boundary_file.cpp
   PUBLIC_DEPS aerohopf::core)
 # The section ordinates, from data/sections/ (cmake/SectionTables.cmake).
 include(${PROJECT_SOURCE_DIR}/cmake/SectionTables.cmake)
@@ -56,8 +56,9 @@ aerohopf_module(flow
 # Generic stability core (issue 5): DynamicalSystem, eigen start, Hopf system, steady state.
 aerohopf_module(stability
   SOURCES stability/dynamical_system.cpp stability/shifted_lu.cpp stability/eigen_start.cpp stability/newton_krylov.cpp
-          stability/steady_state.cpp stability/hopf_operator.cpp stability/hopf_solver.cpp stability/hopf_bracket.cpp
-          stability/hopf_continuation.cpp
+          stability/kinsol_flags.cpp stability/steady_state.cpp stability/hopf_operator.cpp stability/hopf_solver.cpp
+          stability/hopf_bracket.cpp stability/hopf_continuation.cpp stability/hopf_extended.cpp
+          stability/hopf_sequenced.cpp
   PUBLIC_DEPS aerohopf::linalg aerohopf::sundials
   PRIVATE_DEPS ${AEROHOPF_UMFPACK_LIBRARIES})
 target_include_directories(aerohopf_stability PRIVATE ${AEROHOPF_KLU_INCLUDE_DIR})
