@@ -12,21 +12,13 @@
 #include "aerohopf/coupling/aeroelastic_builders.hpp"
 #include "aerohopf/grid/generators.hpp"
 #include "aerohopf/structure/structure_options.hpp"
+#include "bench_support.hpp"
 
 using namespace aerohopf;
 
 namespace {
 
-template <class F>
-double time_best(int reps, const F& f) {
-  double best = 1e300;
-  for (int r = 0; r < reps; ++r) {
-    Stopwatch t;
-    f();
-    best = std::min(best, t.seconds());
-  }
-  return best;
-}
+using bench::time_best;
 
 nlohmann::json bench_preset(const std::string& preset) {
   const grid::AgardWingParams gp = grid::agard_preset(preset);

@@ -10,21 +10,13 @@
 #include "aerohopf/flow/jacobian.hpp"
 #include "aerohopf/grid/generators.hpp"
 #include "aerohopf/linalg/block_ilu.hpp"
+#include "bench_support.hpp"
 
 using namespace aerohopf;
 
 namespace {
 
-template <class F>
-double time_best(int reps, const F& f) {
-  double best = 1e300;
-  for (int r = 0; r < reps; ++r) {
-    Stopwatch t;
-    f();
-    best = std::min(best, t.seconds());
-  }
-  return best;
-}
+using bench::time_best;
 
 nlohmann::json bench_preset(const std::string& preset) {
   flow::FlowOptions o;

@@ -11,16 +11,11 @@
 #include "aerohopf/flutter/point_checkpoint.hpp"
 #include "aerohopf/flutter/trace_checkpoint.hpp"
 #include "fuzz_common.hpp"
+#include "fuzz_identity.hpp"
 
 namespace {
 
-const nlohmann::json& fixed_identity() {
-  static const nlohmann::json id = [] {
-    const aerohopf::CaseFile cf = aerohopf::CaseFile::parse("[grid]\ntype = \"aerofoil\"\n", "fuzz.toml");
-    return aerohopf::flutter::problem_identity(cf, aerohopf::grid::make_aerofoil_slab(aerohopf::fuzz::seed_slab()), "");
-  }();
-  return id;
-}
+using aerohopf::fuzz::fixed_identity;
 
 constexpr std::size_t kFlow = 10;
 

@@ -12,6 +12,7 @@
 
 #include "aerohopf/flutter/trace_checkpoint.hpp"
 #include "fuzz_common.hpp"
+#include "fuzz_identity.hpp"
 
 namespace {
 
@@ -22,13 +23,7 @@ std::size_t header_size(const std::uint8_t* data, std::size_t size, std::size_t 
   return std::isfinite(v) && v >= 0.0 && v <= 4096.0 ? static_cast<std::size_t>(v) : fallback;
 }
 
-const nlohmann::json& fixed_identity() {
-  static const nlohmann::json id = [] {
-    const aerohopf::CaseFile cf = aerohopf::CaseFile::parse("[grid]\ntype = \"aerofoil\"\n", "fuzz.toml");
-    return aerohopf::flutter::problem_identity(cf, aerohopf::grid::make_aerofoil_slab(aerohopf::fuzz::seed_slab()), "");
-  }();
-  return id;
-}
+using aerohopf::fuzz::fixed_identity;
 
 }  // namespace
 

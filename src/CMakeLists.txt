@@ -96,7 +96,7 @@ install(TARGETS aerohopf_all EXPORT aerohopfTargets)
 # case set-up, the trace checkpoint); not installed.
 add_library(aerohopf_app STATIC app/case_setup.cpp app/cmd_grid.cpp app/cmd_steady.cpp app/cmd_modes.cpp
             app/cmd_hopf.cpp app/cmd_trace.cpp app/cmd_transient.cpp
-            app/plot.cpp app/cmd_keys.cpp)
+            app/plot.cpp app/cmd_keys.cpp app/hopf_outputs.cpp)
 target_include_directories(aerohopf_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_link_libraries(aerohopf_app PUBLIC aerohopf::aerohopf CLI11::CLI11 spdlog::spdlog Threads::Threads)
 aerohopf_warnings(aerohopf_app)

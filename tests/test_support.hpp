@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,17 @@
 #include <vector>
 
 namespace aerohopf::testing {
+
+/// The observed convergence order log(r_{k+1}/r_k) / log(r_k/r_{k-1}) of the last triple of the
+/// residual history r above round-off (1e-13) that decreases; 0 if there is none.
+inline double observed_order(const std::vector<double>& r) {
+  double order = 0.0;
+  for (std::size_t k = 1; k + 1 < r.size(); ++k) {
+    if (r[k + 1] < 1e-13 || r[k] >= r[k - 1]) continue;
+    order = std::log(r[k + 1] / r[k]) / std::log(r[k] / r[k - 1]);
+  }
+  return order;
+}
 
 /// A fresh, empty scratch directory under the build tree, unique per test name.
 inline std::string scratch_dir(const std::string& name) {

@@ -42,6 +42,53 @@ std::vector<grid::VtkArray> flow_arrays(const flow::EulerSystem& sys, const std:
   return a;
 }
 
+/// history.csv (one row per steady step) and surface.csv (the wall faces' pressure and force).
+void write_steady_tables(const std::string& out, const flow::SteadyResult& res,
+                         const std::vector<flow::WallFace>& faces) {
+  std::ostringstream hist;
+  hist << "step,order,residual,cfl,linear_iterations,linear_drop,relaxation,wall_s\n";
+  for (const auto& s : res.history)
+    hist << fmt::format("{},{},{:.6e},{:.6e},{},{:.3e},{:.4f},{:.3f}\n", s.step, s.order, s.residual, s.cfl,
+                        s.linear_iterations, s.linear_drop, s.relaxation, s.wall_s);
+  write_text_atomically(out + "/history.csv", hist.str());
+  std::ostringstream surf;
+  surf << "x,y,z,cp,fx,fy,fz,block\n";  // f: (p - p_inf) A on the body, units rho_inf U_inf^2 L^2
+  for (const auto& f : faces)
+    surf << fmt::format("{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{}\n", f.centre.x(), f.centre.y(),
+                        f.centre.z(), f.cp, f.force.x(), f.force.y(), f.force.z(), f.block + 1);
+  write_text_atomically(out + "/surface.csv", surf.str());
+}
+
+/// summary.json but for the costs of the whole run: the solve's outcome and counts, the force
+/// coefficients and the flow's settings.
+nlohmann::json steady_summary(const flow::SteadyResult& res, const flow::ForceCoefficients& coef,
+                              const flow::FlowOptions& fopts, std::size_t n_cells) {
+  nlohmann::json j;
+  j["converged"] = res.converged;
+  j["message"] = res.message;
+  j["residual_drop_orders"] = res.drop_orders;
+  j["residual_initial"] = res.residual0;
+  j["residual_final"] = res.residual;
+  j["newton_steps"] = res.steps;
+  j["linear_iterations"] = res.linear_iterations;
+  std::vector<int> per_step;
+  for (const auto& s : res.history) per_step.push_back(s.linear_iterations);
+  j["linear_iterations_per_step"] = per_step;
+  j["CL"] = coef.cl;
+  j["CD"] = coef.cd;
+  j["CM"] = coef.cm;
+  j["reference_area"] = coef.reference_area;
+  j["mach"] = fopts.mach;
+  j["alpha_deg"] = fopts.alpha_deg;
+  j["flux"] = flow::flux_name(fopts.flux);
+  j["order"] = fopts.order;
+  j["n_cells"] = n_cells;
+  j["jacobian_s"] = res.jacobian_s;
+  j["ilu_s"] = res.ilu_s;
+  j["krylov_s"] = res.krylov_s;
+  return j;
+}
+
 void run_steady(const CaseArgs& a) {
   Stopwatch clock;
   const CaseFile cf = load_case(a);
@@ -67,43 +114,10 @@ void run_steady(const CaseArgs& a) {
   const auto faces = flow::wall_faces(sys, w.data());
   const auto coef = flow::force_coefficients(sys, faces);
 
-  std::ostringstream hist;
-  hist << "step,order,residual,cfl,linear_iterations,linear_drop,relaxation,wall_s\n";
-  for (const auto& s : res.history)
-    hist << fmt::format("{},{},{:.6e},{:.6e},{},{:.3e},{:.4f},{:.3f}\n", s.step, s.order, s.residual, s.cfl,
-                        s.linear_iterations, s.linear_drop, s.relaxation, s.wall_s);
-  write_text_atomically(out + "/history.csv", hist.str());
-  std::ostringstream surf;
-  surf << "x,y,z,cp,fx,fy,fz,block\n";  // f: (p - p_inf) A on the body, units rho_inf U_inf^2 L^2
-  for (const auto& f : faces)
-    surf << fmt::format("{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{}\n", f.centre.x(), f.centre.y(),
-                        f.centre.z(), f.cp, f.force.x(), f.force.y(), f.force.z(), f.block + 1);
-  write_text_atomically(out + "/surface.csv", surf.str());
+  write_steady_tables(out, res, faces);
   const std::string vtm = grid::write_vtk(out, "flow", sys.grid(), flow_arrays(sys, w));
 
-  nlohmann::json j;
-  j["converged"] = res.converged;
-  j["message"] = res.message;
-  j["residual_drop_orders"] = res.drop_orders;
-  j["residual_initial"] = res.residual0;
-  j["residual_final"] = res.residual;
-  j["newton_steps"] = res.steps;
-  j["linear_iterations"] = res.linear_iterations;
-  std::vector<int> per_step;
-  for (const auto& s : res.history) per_step.push_back(s.linear_iterations);
-  j["linear_iterations_per_step"] = per_step;
-  j["CL"] = coef.cl;
-  j["CD"] = coef.cd;
-  j["CM"] = coef.cm;
-  j["reference_area"] = coef.reference_area;
-  j["mach"] = fopts.mach;
-  j["alpha_deg"] = fopts.alpha_deg;
-  j["flux"] = flow::flux_name(fopts.flux);
-  j["order"] = fopts.order;
-  j["n_cells"] = sys.n_cells();
-  j["jacobian_s"] = res.jacobian_s;
-  j["ilu_s"] = res.ilu_s;
-  j["krylov_s"] = res.krylov_s;
+  nlohmann::json j = steady_summary(res, coef, fopts, sys.n_cells());
   j["wall_s"] = clock.seconds();
   j["peak_rss_mb"] = peak_rss_mb();
   write_text_atomically(out + "/summary.json", j.dump(2) + "\n");

@@ -35,94 +35,148 @@ constexpr double kPi = 3.14159265358979323846;
 /// be safe to call from several threads at once.
 using RhsColumn = std::function<void(Eigen::Index column, double* re, double* im)>;
 using Product = std::function<void(const double*, double*)>;
+/// The problem shifted_flow_solve's threads share: (A_ff - i omega) y = b in the real 2N form,
+/// with the float-stored A2 (null: the exact product) and the shifted block ILU.
+struct ShiftedProblem {
+  std::size_t n;
+  const flow::FloatBlockMatrix* A2;
+  const detail::FlowShiftedIlu& pre;
+  double omega;
+  Eigen::Index cols;
+  const RhsColumn& rhs;
+  const TransferOptions& o;
+
+  /// The real 2N form [[A, omega], [-omega, A]]: the shift's part added to out = [A in_re; A in_im].
+  void add_shift(const double* in, double* out) const {
+    for (std::size_t i = 0; i < n; ++i) {
+      out[i] += omega * in[n + i];
+      out[n + i] -= omega * in[i];
+    }
+  }
+};
+
+double two_norm(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double e : v) s += e * e;
+  return std::sqrt(s);
+}
+
+/// One thread's share of shifted_flow_solve: its GMRES, its exact product and its vectors.
+class ShiftedColumns {
+ public:
+  ShiftedColumns(const ShiftedProblem& sp, const Product& product)
+      : sp_(sp), product_(product), gmres_(ctx_, static_cast<sundials::index>(2 * sp.n), krylov_options(sp.o)) {}
+  /// Solves column c into Y (from Y's column when warm); returns its GMRES iterations.
+  int solve(Eigen::Index c, Eigen::MatrixXcd& Y, bool warm);
+
+ private:
+  static sundials::KrylovOptions krylov_options(const TransferOptions& o) {
+    sundials::KrylovOptions ko;
+    ko.restart = o.restart;
+    ko.max_iters = o.max_iters;
+    ko.rel_tol = o.rel_tol;
+    if (o.float_basis) ko.method = sundials::KrylovOptions::Method::FloatGmres;
+    return ko;
+  }
+  void apply(const double* in, double* out) const {
+    if (sp_.A2) {
+      sp_.A2->multiply(in, out);
+      sp_.A2->multiply(in + sp_.n, out + sp_.n);
+    } else {
+      product_(in, out);
+    }
+    sp_.add_shift(in, out);
+  }
+  sundials::KrylovResult gmres(const double* b, double* x) {
+    return gmres_.solve([this](const double* in, double* out) { apply(in, out); },
+                        [this](const double* in, double* out) { sp_.pre.solve(in, in + sp_.n, out, out + sp_.n); }, b,
+                        x);
+  }
+  int refine(Eigen::Index c, double bn, sundials::KrylovResult& kr);
+
+  const ShiftedProblem& sp_;
+  const Product& product_;
+  sundials::Context ctx_;
+  sundials::KrylovSolver gmres_;
+  // The right-hand side b lives in r for the first solves and in dx for each refinement's
+  // residual (rhs() forms it again): three vectors of 2n, not four.
+  std::vector<double> x_ = std::vector<double>(2 * sp_.n), r_ = std::vector<double>(2 * sp_.n),
+                      dx_ = std::vector<double>(2 * sp_.n);
+};
+
+/// Mixed-precision refinement of column c's solve x_: the residual from the exact product, and
+/// corrections solved with A2 again until it meets o.rel_tol. Returns the corrections' iterations.
+int ShiftedColumns::refine(Eigen::Index c, double bn, sundials::KrylovResult& kr) {
+  constexpr int kCorrections = 3;
+  const std::size_t n2 = 2 * sp_.n;
+  int its = 0;
+  for (int pass = 0; pass <= kCorrections && kr.converged && bn > 0.0; ++pass) {
+    sp_.rhs(c, dx_.data(), dx_.data() + sp_.n);
+    product_(x_.data(), r_.data());
+    sp_.add_shift(x_.data(), r_.data());
+    for (std::size_t i = 0; i < n2; ++i) r_[i] = dx_[i] - r_[i];
+    const double rn = two_norm(r_);
+    if (rn <= sp_.o.rel_tol * bn) break;
+    if (pass == kCorrections)
+      fail(
+          "flow solve (A_ff - {:.6g}i) y = b (column {}): the mixed-precision refinement left {:.2e} of ||b|| "
+          "after {} corrections, asked {:.0e}",
+          sp_.omega, c, rn / bn, kCorrections, sp_.o.rel_tol);
+    std::fill(dx_.begin(), dx_.end(), 0.0);
+    gmres_.set_rel_tol(std::min(0.5, std::max(1e-3, 0.5 * sp_.o.rel_tol * bn / rn)));
+    kr = gmres(r_.data(), dx_.data());
+    gmres_.set_rel_tol(sp_.o.rel_tol);
+    its += kr.iterations;
+    for (std::size_t i = 0; i < n2; ++i) x_[i] += dx_[i];
+  }
+  return its;
+}
+
+int ShiftedColumns::solve(Eigen::Index c, Eigen::MatrixXcd& Y, bool warm) {
+  const std::size_t n = sp_.n;
+  sp_.rhs(c, r_.data(), r_.data() + n);
+  const double bn = two_norm(r_);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Complex g = warm ? Y(static_cast<Eigen::Index>(i), c) : Complex(0.0, 0.0);
+    x_[i] = g.real();
+    x_[n + i] = g.imag();
+  }
+  sundials::KrylovResult kr = gmres(r_.data(), x_.data());
+  int its = kr.iterations;
+  // Restarting from the current x (the true residual) refines a solve whose estimate drifted.
+  for (int restart = 0; restart < 3 && !kr.converged && kr.initial_residual > 0.0; ++restart) {
+    const double before = kr.final_residual;
+    kr = gmres(r_.data(), x_.data());
+    its += kr.iterations;
+    if (!(kr.final_residual < 0.5 * before)) break;
+  }
+  its += refine(c, bn, kr);
+  if (!kr.converged && kr.initial_residual > 0.0) {
+    fail(
+        "flow solve (A_ff - {:.6g}i) y = b (column {}): GMRES({}) reached {:.2e} of ||b||, asked {:.0e}, in {} "
+        "iterations, restarted from its last iterate 3 times: {}",
+        sp_.omega, c, sp_.o.restart, kr.final_residual / bn, sp_.o.rel_tol, its, kr.message);
+  }
+  for (std::size_t i = 0; i < n; ++i) Y(static_cast<Eigen::Index>(i), c) = Complex(x_[i], x_[n + i]);
+  return its;
+}
+
 /// A2 null: GMRES applies the exact product itself (no stored operator; the refinement then has nothing to do).
 void shifted_flow_solve(std::size_t n, const flow::FloatBlockMatrix* A2, const detail::FlowShiftedIlu& pre,
                         double omega, Eigen::Index cols, const RhsColumn& rhs, const TransferOptions& o,
                         long& iterations, const std::vector<Product>& exact, Eigen::MatrixXcd& Y, bool warm) {
   warm = warm && Y.rows() == static_cast<Eigen::Index>(n) && Y.cols() == cols;
   if (!warm) Y.resize(static_cast<Eigen::Index>(n), cols);
-  // The real 2N form [[A, omega], [-omega, A]]: the shift's part added to out = [A in_re; A in_im].
-  const auto add_shift = [&](const double* in, double* out) {
-    for (std::size_t i = 0; i < n; ++i) {
-      out[i] += omega * in[n + i];
-      out[n + i] -= omega * in[i];
-    }
-  };
-  const auto norm = [](const std::vector<double>& v) {
-    double s = 0.0;
-    for (double e : v) s += e * e;
-    return std::sqrt(s);
-  };
-  const auto precond = [&](const double* in, double* out) { pre.solve(in, in + n, out, out + n); };
+  const ShiftedProblem sp{n, A2, pre, omega, cols, rhs, o};
   std::mutex report;
   int finished = 0;
   // Columns first, first + stride, ...: returns their GMRES iterations.
   const auto solve_columns = [&](Eigen::Index first, Eigen::Index stride, const Product& product) {
-    const auto apply = [&](const double* in, double* out) {
-      if (A2) {
-        A2->multiply(in, out);
-        A2->multiply(in + n, out + n);
-      } else {
-        product(in, out);
-      }
-      add_shift(in, out);
-    };
-    sundials::Context ctx;
-    sundials::KrylovOptions ko;
-    ko.restart = o.restart;
-    ko.max_iters = o.max_iters;
-    ko.rel_tol = o.rel_tol;
-    if (o.float_basis) ko.method = sundials::KrylovOptions::Method::FloatGmres;
-    sundials::KrylovSolver gmres(ctx, static_cast<sundials::index>(2 * n), ko);
-    // The right-hand side b lives in r for the first solves and in dx for each refinement's
-    // residual (rhs() forms it again): three vectors of 2n, not four.
-    std::vector<double> x(2 * n), r(2 * n), dx(2 * n);
+    ShiftedColumns solver(sp, product);
     long done = 0;
     for (Eigen::Index c = first; c < cols; c += stride) {
-      rhs(c, r.data(), r.data() + n);
-      const double bn = norm(r);
-      for (std::size_t i = 0; i < n; ++i) {
-        const Complex g = warm ? Y(static_cast<Eigen::Index>(i), c) : Complex(0.0, 0.0);
-        x[i] = g.real();
-        x[n + i] = g.imag();
-      }
-      sundials::KrylovResult kr = gmres.solve(apply, precond, r.data(), x.data());
-      int its = kr.iterations;
-      // Restarting from the current x (the true residual) refines a solve whose estimate drifted.
-      for (int refine = 0; refine < 3 && !kr.converged && kr.initial_residual > 0.0; ++refine) {
-        const double before = kr.final_residual;
-        kr = gmres.solve(apply, precond, r.data(), x.data());
-        its += kr.iterations;
-        if (!(kr.final_residual < 0.5 * before)) break;
-      }
-      constexpr int kCorrections = 3;
-      for (int pass = 0; pass <= kCorrections && kr.converged && bn > 0.0; ++pass) {
-        rhs(c, dx.data(), dx.data() + n);
-        product(x.data(), r.data());
-        add_shift(x.data(), r.data());
-        for (std::size_t i = 0; i < 2 * n; ++i) r[i] = dx[i] - r[i];
-        const double rn = norm(r);
-        if (rn <= o.rel_tol * bn) break;
-        if (pass == kCorrections)
-          fail(
-              "flow solve (A_ff - {:.6g}i) y = b (column {}): the mixed-precision refinement left {:.2e} of ||b|| "
-              "after {} corrections, asked {:.0e}",
-              omega, c, rn / bn, kCorrections, o.rel_tol);
-        std::fill(dx.begin(), dx.end(), 0.0);
-        gmres.set_rel_tol(std::min(0.5, std::max(1e-3, 0.5 * o.rel_tol * bn / rn)));
-        kr = gmres.solve(apply, precond, r.data(), dx.data());
-        gmres.set_rel_tol(o.rel_tol);
-        its += kr.iterations;
-        for (std::size_t i = 0; i < 2 * n; ++i) x[i] += dx[i];
-      }
+      const int its = solver.solve(c, Y, warm);
       done += its;
-      if (!kr.converged && kr.initial_residual > 0.0) {
-        fail(
-            "flow solve (A_ff - {:.6g}i) y = b (column {}): GMRES({}) reached {:.2e} of ||b||, asked {:.0e}, in {} "
-            "iterations, restarted from its last iterate 3 times: {}",
-            omega, c, o.restart, kr.final_residual / bn, o.rel_tol, its, kr.message);
-      }
-      for (std::size_t i = 0; i < n; ++i) Y(static_cast<Eigen::Index>(i), c) = Complex(x[i], x[n + i]);
       if (o.column_done) {
         const std::lock_guard<std::mutex> lock(report);
         o.column_done(omega, ++finished, static_cast<int>(cols), its);

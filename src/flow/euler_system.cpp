@@ -5,6 +5,7 @@
 #include "aerohopf/core/error.hpp"
 #include "aerohopf/flow/face_flux.hpp"
 #include "aerohopf/grid/face_cells.hpp"
+#include "face_loop.hpp"
 
 namespace aerohopf::flow {
 
@@ -133,46 +134,24 @@ void EulerSystem::load_state(const double* w) const {
 
 void EulerSystem::accumulate_fluxes(int b, std::vector<double>& acc) const {
   const grid::Ijk nc = grid_.blocks[b].n_cells();
-  const grid::CellLayout& lay = U_[b].layout();
   const auto& m = geom_[b].metrics;
   const double* U = U_[b].data().data();
   const double* P = P_[b].data().data();
   double* out = acc.data() + kNumVars * numbering_.offset[b];
-  const std::ptrdiff_t strides[3] = {1, static_cast<std::ptrdiff_t>(lay.stride_j),
-                                     static_cast<std::ptrdiff_t>(lay.stride_k)};
-  for (int d = 0; d < 3; ++d) {
-    const grid::Ijk& fn = m.face_layout[d].n;
-    const std::ptrdiff_t s = strides[d] * kNumVars;
-    for (int k = 0; k < fn[2]; ++k)
-      for (int j = 0; j < fn[1]; ++j)
-        for (int i = 0; i < fn[0]; ++i) {
-          const std::size_t fidx = m.face_layout[d].index(i, j, k);
-          const Vec3& S = m.face_area[d][fidx];
-          const FaceGeom f{{S[0], S[1], S[2]}, geom_[b].face_sweep[d][fidx]};
-          const std::ptrdiff_t r1 = static_cast<std::ptrdiff_t>(kNumVars * lay.index(i, j, k));
-          const FaceKind kind = face_kind_[b][d][fidx];
-          Cons<double> F;
-          if (opts_.order == 1) {
-            F = face_flux(load(U + r1 - 2 * s), load(U + r1 - s), load(U + r1), load(U + r1 + s), f, opts_, kind);
-          } else {
-            F = face_flux_prim(load(P + r1 - 2 * s), load(P + r1 - s), load(P + r1), load(P + r1 + s), f, opts_, kind);
-          }
-          const grid::Ijk c{i, j, k};
-          const int id = c[d];
-          if (id > 0) {  // left cell interior
-            grid::Ijk l = c;
-            l[d] -= 1;
-            double* o = out + kNumVars * (l[0] + static_cast<std::size_t>(nc[0]) *
-                                                     (l[1] + static_cast<std::size_t>(nc[1]) * l[2]));
-            for (int v = 0; v < kNumVars; ++v) o[v] -= F[v];
-          }
-          if (id < nc[d]) {
-            double* o = out + kNumVars * (c[0] + static_cast<std::size_t>(nc[0]) *
-                                                     (c[1] + static_cast<std::size_t>(nc[1]) * c[2]));
-            for (int v = 0; v < kNumVars; ++v) o[v] += F[v];
-          }
-        }
-  }
+  detail::for_each_face(U_[b].layout(), [&](const detail::FaceVisit& v) {
+    const Vec3& S = m.face_area[v.d][v.face];
+    const FaceGeom f{{S[0], S[1], S[2]}, geom_[b].face_sweep[v.d][v.face]};
+    const std::ptrdiff_t r1 = static_cast<std::ptrdiff_t>(kNumVars * v.right), s = v.stride * kNumVars;
+    const FaceKind kind = face_kind_[b][v.d][v.face];
+    const Cons<double> F =
+        opts_.order == 1
+            ? face_flux(load(U + r1 - 2 * s), load(U + r1 - s), load(U + r1), load(U + r1 + s), f, opts_, kind)
+            : face_flux_prim(load(P + r1 - 2 * s), load(P + r1 - s), load(P + r1), load(P + r1 + s), f, opts_, kind);
+    detail::scatter_to_cells(v, nc, [&](const grid::Ijk& c, double sign) {
+      double* o = out + kNumVars * m.cell_index(c[0], c[1], c[2]);
+      for (int q = 0; q < kNumVars; ++q) o[q] += sign * F[q];  // sign * F is exact: -F or F
+    });
+  });
 }
 
 void EulerSystem::residual(const double* w, double* r) const {

@@ -5,6 +5,7 @@
 
 #include "aerohopf/core/error.hpp"
 #include "aerohopf/flow/face_flux.hpp"
+#include "face_loop.hpp"
 
 namespace aerohopf::flow {
 
@@ -47,26 +48,6 @@ GhostJacobians ghost_jacobians(const EulerSystem& sys, bool with_values) {
     }
   }
   return gj;
-}
-
-/// Calls f(d, face ijk, stencil cells L2 L1 R1 R2 as block cell coordinates) for every face.
-template <class F>
-void for_each_face(const grid::Block& blk, const F& f) {
-  const grid::Ijk nc = blk.n_cells();
-  for (int d = 0; d < 3; ++d) {
-    grid::Ijk fn = nc;
-    fn[d] += 1;
-    for (int k = 0; k < fn[2]; ++k)
-      for (int j = 0; j < fn[1]; ++j)
-        for (int i = 0; i < fn[0]; ++i) {
-          std::array<grid::Ijk, 4> st;
-          for (int s = 0; s < 4; ++s) {
-            st[s] = {i, j, k};
-            st[s][d] += s - 2;
-          }
-          f(d, grid::Ijk{i, j, k}, st);
-        }
-  }
 }
 
 Source resolve(const EulerSystem& sys, const GhostJacobians& gj, int b, const grid::Ijk& c) {
@@ -112,7 +93,8 @@ std::vector<std::vector<int>> jacobian_pattern(const EulerSystem& sys, int order
   std::vector<std::vector<int>> cols(sys.n_cells());
   const GhostJacobians gj = ghost_jacobians(sys, false);
   for (int b = 0; b < static_cast<int>(sys.grid().blocks.size()); ++b) {
-    for_each_face(sys.grid().blocks[b], [&](int, const grid::Ijk&, const std::array<grid::Ijk, 4>& st) {
+    detail::for_each_face(sys.state_field()[b].layout(), [&](const detail::FaceVisit& v) {
+      const std::array<grid::Ijk, 4> st = v.stencil();
       const int rows[2] = {row_of(sys, b, st[1]), row_of(sys, b, st[2])};
       for (int s = (order == 1 ? 1 : 0); s < (order == 1 ? 3 : 4); ++s) {
         const int c = resolve(sys, gj, b, st[s]).cell;
@@ -135,10 +117,10 @@ void assemble_jacobian(const EulerSystem& sys, const double* w, int order, linal
   J.set_zero();
   for (int b = 0; b < static_cast<int>(sys.grid().blocks.size()); ++b) {
     const auto& geo = sys.geometry()[b];
-    for_each_face(sys.grid().blocks[b], [&](int d, const grid::Ijk& fc, const std::array<grid::Ijk, 4>& st) {
-      const std::size_t fidx = geo.metrics.face_layout[d].index(fc[0], fc[1], fc[2]);
-      const Vec3& S = geo.metrics.face_area[d][fidx];
-      const FaceGeom f{{S[0], S[1], S[2]}, geo.face_sweep[d][fidx]};
+    detail::for_each_face(sys.state_field()[b].layout(), [&](const detail::FaceVisit& v) {
+      const std::array<grid::Ijk, 4> st = v.stencil();
+      const Vec3& S = geo.metrics.face_area[v.d][v.face];
+      const FaceGeom f{{S[0], S[1], S[2]}, geo.face_sweep[v.d][v.face]};
       const int rows[2] = {row_of(sys, b, st[1]), row_of(sys, b, st[2])};
       const double signs[2] = {-1.0, 1.0};
       auto add = [&](int s, const Mat5& dF) {
@@ -147,7 +129,7 @@ void assemble_jacobian(const EulerSystem& sys, const double* w, int order, linal
         for (int k = 0; k < 2; ++k)
           if (rows[k] >= 0) J.block(rows[k], src.cell) += ((signs[k] / sys.volume(rows[k])) * D).template cast<T>();
       };
-      const FaceKind kind = sys.face_kind(b, d, fidx);
+      const FaceKind kind = sys.face_kind(b, v.d, v.face);
       if (order == 1) {
         const auto dF = flux_derivatives<2>(sys, b, st, f, o, kind);
         for (int s = 0; s < 2; ++s) add(s + 1, dF[s]);
@@ -166,6 +148,37 @@ void assemble_jacobian(const EulerSystem& sys, const double* w, int order, linal
 template void assemble_jacobian<double>(const EulerSystem&, const double*, int, BlockMatrix&);
 template void assemble_jacobian<float>(const EulerSystem&, const double*, int, FloatBlockMatrix&);
 
+/// Every cell of block b's padded layout with its K directional derivatives: interior cells from
+/// x, ghosts through their rule (a ghost's source is always an interior cell). Order 2 keeps the
+/// primitive variables, as the residual's MUSCL reconstruction does.
+template <int K>
+void seeded_cells(const EulerSystem& sys, int b, int order, const std::array<const double*, K>& x,
+                  std::vector<Cons<Dual<K>>>& cells) {
+  using D = Dual<K>;
+  const grid::Ijk nc = sys.grid().blocks[b].n_cells();
+  const grid::CellLayout& lay = sys.state_field()[b].layout();
+  cells.assign(lay.size, Cons<D>{});
+  const auto seeded = [&](const double* u, std::size_t cell) {
+    Cons<D> U;
+    for (int v = 0; v < kNumVars; ++v) {
+      U[v] = D(u[v]);
+      for (int k = 0; k < K; ++k) U[v].d[k] = x[k][kNumVars * cell + v];
+    }
+    return U;
+  };
+  for (int kk = 0; kk < nc[2]; ++kk)
+    for (int j = 0; j < nc[1]; ++j)
+      for (int i = 0; i < nc[0]; ++i)
+        cells[lay.index(i, j, kk)] = seeded(sys.state_field()[b].at(i, j, kk), sys.numbering().global(b, nc, i, j, kk));
+  for (const GhostRule& r : sys.ghost_rules()[b]) {
+    const double* u = sys.state_field()[r.src_block].data().data() + kNumVars * r.src;
+    cells[r.dst] = ghost_state(r, seeded(u, r.src_cell), sys.free_stream());
+  }
+  if (order == 2)
+    for (Cons<D>& c : cells)
+      if (c[0].v != 0.0) c = to_primitive(c);  // edge and corner ghosts are never filled or used
+}
+
 template <int K>
 void jacobian_product(const EulerSystem& sys, const double* w, int order, const std::array<const double*, K>& x,
                       const std::array<double*, K>& y) {
@@ -177,64 +190,26 @@ void jacobian_product(const EulerSystem& sys, const double* w, int order, const 
   const auto& g = sys.grid();
   const std::size_t n = sys.size();
   for (int k = 0; k < K; ++k) std::fill(y[k], y[k] + n, 0.0);
-  // Per block, every layout cell's state with its K directional derivatives: interior cells from
-  // x, ghosts through their rule (a ghost's source is always an interior cell). Order 2 keeps the
-  // primitive variables, as the residual's MUSCL reconstruction does.
   std::vector<Cons<D>> cells;
   for (int b = 0; b < static_cast<int>(g.blocks.size()); ++b) {
     const grid::Ijk nc = g.blocks[b].n_cells();
     const grid::CellLayout& lay = sys.state_field()[b].layout();
-    cells.assign(lay.size, Cons<D>{});
-    const auto seeded = [&](const double* u, std::size_t cell) {
-      Cons<D> U;
-      for (int v = 0; v < kNumVars; ++v) {
-        U[v] = D(u[v]);
-        for (int k = 0; k < K; ++k) U[v].d[k] = x[k][kNumVars * cell + v];
-      }
-      return U;
-    };
-    for (int kk = 0; kk < nc[2]; ++kk)
-      for (int j = 0; j < nc[1]; ++j)
-        for (int i = 0; i < nc[0]; ++i)
-          cells[lay.index(i, j, kk)] =
-              seeded(sys.state_field()[b].at(i, j, kk), sys.numbering().global(b, nc, i, j, kk));
-    for (const GhostRule& r : sys.ghost_rules()[b]) {
-      const double* u = sys.state_field()[r.src_block].data().data() + kNumVars * r.src;
-      cells[r.dst] = ghost_state(r, seeded(u, r.src_cell), sys.free_stream());
-    }
-    if (order == 2)
-      for (Cons<D>& c : cells)
-        if (c[0].v != 0.0) c = to_primitive(c);  // edge and corner ghosts are never filled or used
+    seeded_cells<K>(sys, b, order, x, cells);
     const auto& geo = sys.geometry()[b];
-    const std::ptrdiff_t strides[3] = {1, static_cast<std::ptrdiff_t>(lay.stride_j),
-                                       static_cast<std::ptrdiff_t>(lay.stride_k)};
-    for (int d = 0; d < 3; ++d) {
-      const grid::Ijk& fn = geo.metrics.face_layout[d].n;
-      const std::ptrdiff_t s = strides[d];
-      for (int kk = 0; kk < fn[2]; ++kk)
-        for (int j = 0; j < fn[1]; ++j)
-          for (int i = 0; i < fn[0]; ++i) {
-            const std::size_t fidx = geo.metrics.face_layout[d].index(i, j, kk);
-            const Vec3& S = geo.metrics.face_area[d][fidx];
-            const FaceGeom f{{S[0], S[1], S[2]}, geo.face_sweep[d][fidx]};
-            const Cons<D>* c = cells.data() + static_cast<std::ptrdiff_t>(lay.index(i, j, kk));
-            const FaceKind kind = sys.face_kind(b, d, fidx);
-            const Cons<D> F = order == 1 ? face_flux(c[-2 * s], c[-s], c[0], c[s], f, o, kind)
-                                         : face_flux_prim(c[-2 * s], c[-s], c[0], c[s], f, o, kind);
-            const grid::Ijk fc{i, j, kk};
-            const auto add = [&](const grid::Ijk& cell, double sign) {
-              const std::size_t row = kNumVars * sys.numbering().global(b, nc, cell[0], cell[1], cell[2]);
-              for (int k = 0; k < K; ++k)
-                for (int v = 0; v < kNumVars; ++v) y[k][row + v] += sign * F[v].d[k];
-            };
-            if (fc[d] > 0) {
-              grid::Ijk l = fc;
-              l[d] -= 1;
-              add(l, -1.0);
-            }
-            if (fc[d] < nc[d]) add(fc, 1.0);
-          }
-    }
+    detail::for_each_face(lay, [&](const detail::FaceVisit& v) {
+      const Vec3& S = geo.metrics.face_area[v.d][v.face];
+      const FaceGeom f{{S[0], S[1], S[2]}, geo.face_sweep[v.d][v.face]};
+      const Cons<D>* c = cells.data() + static_cast<std::ptrdiff_t>(v.right);
+      const std::ptrdiff_t s = v.stride;
+      const FaceKind kind = sys.face_kind(b, v.d, v.face);
+      const Cons<D> F = order == 1 ? face_flux(c[-2 * s], c[-s], c[0], c[s], f, o, kind)
+                                   : face_flux_prim(c[-2 * s], c[-s], c[0], c[s], f, o, kind);
+      detail::scatter_to_cells(v, nc, [&](const grid::Ijk& cell, double sign) {
+        const std::size_t row = kNumVars * sys.numbering().global(b, nc, cell[0], cell[1], cell[2]);
+        for (int k = 0; k < K; ++k)
+          for (int q = 0; q < kNumVars; ++q) y[k][row + q] += sign * F[q].d[k];
+      });
+    });
   }
   for (std::size_t c = 0; c < sys.n_cells(); ++c) {
     const double inv = 1.0 / sys.volume(c), rate = sys.volume_rate(c);

@@ -13,6 +13,7 @@
 
 namespace aerohopf::flow {
 
+// Kept whole: the [steady] keys as one list, in the order docs/case_file.md shows them.
 const TableSchema& steady_schema() {
   static const TableSchema t = [] {
     const SteadyOptions d;

@@ -52,6 +52,7 @@ const TableSchema& aeroelastic_schema() {
   return t;
 }
 
+// Kept whole: the [hopf] keys as one list, in the order docs/case_file.md shows them.
 const TableSchema& hopf_schema() {
   static const TableSchema t = [] {
     const HopfCase d;
@@ -166,6 +167,7 @@ const TableSchema& hopf_schema() {
   return t;
 }
 
+// Kept whole: one key read per line, with the checks between keys next to their keys.
 HopfCase read_hopf_case(const CaseFile& cf) {
   HopfCase h;
   const Section ae = cf.section(aeroelastic_schema());

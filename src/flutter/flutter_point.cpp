@@ -178,49 +178,67 @@ nlohmann::json flutter_quantities(const HopfModel& m, double mach, double mu, do
   return j;
 }
 
+namespace {
+
+/// The structural rows' Jacobian in q at the fixed flow of w, by central differences.
+Eigen::MatrixXd structural_jacobian(const coupling::AeroelasticDynamics& dyn, const std::vector<double>& w,
+                                    const std::vector<double>& p) {
+  const std::size_t nf = dyn.system().n_flow();
+  const int n = dyn.system().n_modes();
+  std::vector<double> fp(w.size()), fm(w.size());
+  Eigen::MatrixXd Jq(n, n);
+  for (int c = 0; c < n; ++c) {
+    const double h = 1e-6 * std::max(1.0, std::abs(w[nf + c]));
+    std::vector<double> wp = w, wm = w;
+    wp[nf + c] += h;
+    wm[nf + c] -= h;
+    dyn.rhs(wp.data(), p, fp.data());
+    dyn.rhs(wm.data(), p, fm.data());
+    for (int r = 0; r < n; ++r) Jq(r, c) = (fp[nf + n + r] - fm[nf + n + r]) / (2.0 * h);
+  }
+  return Jq;
+}
+
+/// The structure's static balance at the flow of w: chord-Newton steps on its rows with J.
+void balance_structure(const coupling::AeroelasticDynamics& dyn, const Eigen::PartialPivLU<Eigen::MatrixXd>& J,
+                       const std::vector<double>& p, std::vector<double>& w) {
+  const std::size_t nf = dyn.system().n_flow();
+  const int n = dyn.system().n_modes();
+  std::vector<double> f(w.size());
+  for (int it = 0; it < 5; ++it) {
+    dyn.rhs(w.data(), p, f.data());
+    const Eigen::VectorXd dq = J.solve(-Eigen::Map<const Eigen::VectorXd>(f.data() + nf + n, n));
+    for (int c = 0; c < n; ++c) w[nf + c] += dq[c];
+    if (dq.lpNorm<Eigen::Infinity>() <=
+        1e-12 * (1.0 + Eigen::Map<const Eigen::VectorXd>(w.data() + nf, n).lpNorm<Eigen::Infinity>()))
+      break;
+  }
+}
+
+}  // namespace
+
 std::vector<double> static_equilibrium(const coupling::AeroelasticDynamics& dyn, std::vector<double> w,
                                        const std::vector<double>& p, std::size_t k, const flow::SteadyOptions& sopts) {
   const char* name = k == 1 ? "U/U_ref" : "mu";
-  // Block Gauss-Seidel: q from the structural rows at the current flow (chord Newton, below),
-  // then the flow's own steady solver on the grid at q, until q settles.
+  // Block Gauss-Seidel: q from the structural rows at the current flow (chord Newton), then the
+  // flow's own steady solver on the grid at q, until q settles.
   const coupling::AeroelasticSystem& sys = dyn.system();
   const std::size_t nf = sys.n_flow();
   const int n = sys.n_modes();
   Stopwatch clock;
-  std::vector<double> f(w.size()), fp(w.size()), fm(w.size());
   flow::SteadyOptions warm = sopts;
   warm.cfl_start = std::max(sopts.cfl_start, 1000.0);
   warm.drop_orders = std::min(sopts.drop_orders, 6.0);
   double change = 0.0;
-  // The structural rows' Jacobian in q at fixed flow, by central differences once (the chord
-  // method: the rows are nearly linear in q), and Aitken's relaxation of the sweeps (Irons-Tuck,
-  // as in partitioned FSI): plain sweeps contract by only ~0.5 each on AGARD at flutter density.
-  Eigen::PartialPivLU<Eigen::MatrixXd> J;
+  // The structural rows' Jacobian once (the chord method: the rows are nearly linear in q), and
+  // Aitken's relaxation of the sweeps (Irons-Tuck, as in partitioned FSI): plain sweeps contract
+  // by only ~0.5 each on AGARD at flutter density.
+  const Eigen::PartialPivLU<Eigen::MatrixXd> J(structural_jacobian(dyn, w, p));
   Eigen::VectorXd r_prev;
   double omega_relax = 1.0;
   for (int sweep = 1; sweep <= 30; ++sweep) {
     const Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(w.data() + nf, n);
-    if (sweep == 1) {
-      Eigen::MatrixXd Jq(n, n);
-      for (int c = 0; c < n; ++c) {
-        const double h = 1e-6 * std::max(1.0, std::abs(w[nf + c]));
-        std::vector<double> wp = w, wm = w;
-        wp[nf + c] += h;
-        wm[nf + c] -= h;
-        dyn.rhs(wp.data(), p, fp.data());
-        dyn.rhs(wm.data(), p, fm.data());
-        for (int r = 0; r < n; ++r) Jq(r, c) = (fp[nf + n + r] - fm[nf + n + r]) / (2.0 * h);
-      }
-      J.compute(Jq);
-    }
-    for (int it = 0; it < 5; ++it) {  // the structure's static balance at this flow
-      dyn.rhs(w.data(), p, f.data());
-      const Eigen::VectorXd dq = J.solve(-Eigen::Map<const Eigen::VectorXd>(f.data() + nf + n, n));
-      for (int c = 0; c < n; ++c) w[nf + c] += dq[c];
-      if (dq.lpNorm<Eigen::Infinity>() <=
-          1e-12 * (1.0 + Eigen::Map<const Eigen::VectorXd>(w.data() + nf, n).lpNorm<Eigen::Infinity>()))
-        break;
-    }
+    balance_structure(dyn, J, p, w);
     const Eigen::VectorXd r = Eigen::Map<const Eigen::VectorXd>(w.data() + nf, n) - q0;
     if (sweep > 1) {
       const Eigen::VectorXd dr = r - r_prev;
@@ -291,6 +309,18 @@ stability::HopfResult solve_flutter_point(const HopfCase& hc, const coupling::Ae
   start.mu = h1.mu;
   start.omega = h1.omega;
   return stability::solve_hopf(dyn, p, start, ho);
+}
+
+double largest_displacement(const coupling::AeroelasticSystem& sys, const std::vector<double>& q) {
+  double largest = 0.0;
+  const auto& mo = sys.motion();
+  for (std::size_t b = 0; b < mo.reference().blocks.size(); ++b)
+    for (std::size_t pt = 0; pt < mo.mode_field(0)[b].size(); ++pt) {
+      coupling::Vec3 d = coupling::Vec3::Zero();
+      for (int m = 0; m < sys.n_modes(); ++m) d += q[static_cast<std::size_t>(m)] * mo.mode_field(m)[b][pt];
+      largest = std::max(largest, d.norm());
+    }
+  return largest;
 }
 
 }  // namespace aerohopf::flutter

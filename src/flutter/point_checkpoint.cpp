@@ -21,6 +21,80 @@ double finite_number(const nlohmann::json& j, const char* key, const std::string
 
 }  // namespace
 
+void PointCheckpoint::read_steady(const nlohmann::json& s, const std::string& path, std::size_t n_flow) {
+  if (!s.is_object() || !s.contains("converged") || !s["converged"].is_boolean())
+    fail("{}: the hopf checkpoint's 'steady' must be an object with a true/false 'converged'", path);
+  steady_.converged = s["converged"].get<bool>();
+  steady_.cfl = finite_number(s, "cfl", path, "steady solve");
+  steady_.residual0 = finite_number(s, "residual0", path, "steady solve");
+  steady_.elapsed_s = finite_number(s, "elapsed_s", path, "steady solve");
+  const double order = finite_number(s, "order", path, "steady solve");
+  if (order != 1.0 && order != 2.0) fail("{}: the hopf checkpoint's steady order is {}, not 1 or 2", path, order);
+  steady_.order = static_cast<int>(order);
+  if (!(steady_.cfl > 0.0) || !(steady_.residual0 > 0.0))
+    fail("{}: the hopf checkpoint's steady CFL and initial residual must be positive", path);
+  const std::string state = dir_ + "/steady.bin";
+  const std::uintmax_t bytes = check_input_file(state, "hopf checkpoint state", kMaxGridInputBytes);
+  if (bytes != n_flow * sizeof(double))
+    fail("{}: the hopf checkpoint's steady flow has {} bytes; this grid's flow needs {}", state, bytes,
+         n_flow * sizeof(double));
+  std::ifstream in(state, std::ios::binary);
+  steady_.wf.resize(n_flow);
+  read_finite(in, steady_.wf.data(), n_flow, state, "steady flow");
+}
+
+void PointCheckpoint::read_start(const nlohmann::json& st, const std::string& path, std::size_t n_flow) {
+  if (!st.is_object() || !st.contains("info") || !st["info"].is_object())
+    fail("{}: the hopf checkpoint's 'start' must be an object with an object 'info'", path);
+  start_.mu = finite_number(st, "mu", path, "start");
+  start_.omega = finite_number(st, "omega", path, "start");
+  const double size = finite_number(st, "size", path, "start");
+  if (!(start_.omega > 0.0) || size < static_cast<double>(n_flow) || size > static_cast<double>(n_flow) + 1e6 ||
+      size != std::floor(size))
+    fail("{}: the hopf checkpoint's start has omega {} and {} unknowns (the flow alone has {})", path, start_.omega,
+         size, n_flow);
+  const std::string state = dir_ + "/start.bin";
+  const std::size_t n = static_cast<std::size_t>(size);
+  const std::uintmax_t bytes = check_input_file(state, "hopf checkpoint start", kMaxGridInputBytes);
+  if (bytes != 3 * n * sizeof(double))
+    fail("{}: the hopf checkpoint's start has {} bytes; {} unknowns need {}", state, bytes, n, 3 * n * sizeof(double));
+  std::ifstream in(state, std::ios::binary);
+  for (auto* v : {&start_.P1, &start_.P2, &start_.q}) {
+    v->resize(n);
+    read_finite(in, v->data(), n, state, "start vector");
+  }
+  start_info_ = st["info"];
+  start_size_ = n;
+}
+
+void PointCheckpoint::read_transfer(const nlohmann::json& t, const std::string& path) {
+  if (!t.is_array()) fail("{}: the hopf checkpoint's 'transfer' must be an array", path);
+  for (std::size_t e = 0; e < t.size(); ++e) {
+    const nlohmann::json& h = t[e];
+    const std::string where = fmt::format("transfer entry {}", e + 1);
+    if (!h.is_object()) fail("{}: the hopf checkpoint's {} is not an object", path, where);
+    const double omega = finite_number(h, "omega", path, where.c_str());
+    const double rows = finite_number(h, "rows", path, where.c_str()),
+                 cols = finite_number(h, "cols", path, where.c_str());
+    if (!(omega > 0.0) || rows < 1 || cols < 1 || rows > 1000 || cols > 1000 || rows != std::floor(rows) ||
+        cols != std::floor(cols))
+      fail("{}: the hopf checkpoint's {} has omega {} and a {} x {} matrix", path, where, omega, rows, cols);
+    const std::size_t size = static_cast<std::size_t>(rows * cols);
+    for (const char* part : {"re", "im"})
+      if (!h.contains(part) || !h[part].is_array() || h[part].size() != size)
+        fail("{}: the hopf checkpoint's {} needs '{}' with {} numbers", path, where, part, size);
+    Eigen::MatrixXcd H(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+    for (std::size_t i = 0; i < size; ++i) {
+      const nlohmann::json &re = h["re"][i], &im = h["im"][i];
+      if (!re.is_number() || !im.is_number() || !std::isfinite(re.get<double>()) || !std::isfinite(im.get<double>()))
+        fail("{}: the hopf checkpoint's {} has a non-finite entry ({})", path, where, i + 1);
+      H(static_cast<Eigen::Index>(i) / H.cols(), static_cast<Eigen::Index>(i) % H.cols()) = {re.get<double>(),
+                                                                                             im.get<double>()};
+    }
+    transfer_[omega] = H;
+  }
+}
+
 PointCheckpoint::PointCheckpoint(const std::string& dir, nlohmann::json identity, bool resume, std::size_t n_flow)
     : dir_(dir + "/checkpoint"), identity_(std::move(identity)) {
   const std::string path = dir_ + "/point.json";
@@ -41,81 +115,9 @@ PointCheckpoint::PointCheckpoint(const std::string& dir, nlohmann::json identity
   if (!diff.empty())
     fail("{}: the checkpoint is of another problem: {}; run without --resume to start again, or use another --out",
          path, diff);
-  if (j.contains("steady")) {
-    const nlohmann::json& s = j["steady"];
-    if (!s.is_object() || !s.contains("converged") || !s["converged"].is_boolean())
-      fail("{}: the hopf checkpoint's 'steady' must be an object with a true/false 'converged'", path);
-    steady_.converged = s["converged"].get<bool>();
-    steady_.cfl = finite_number(s, "cfl", path, "steady solve");
-    steady_.residual0 = finite_number(s, "residual0", path, "steady solve");
-    steady_.elapsed_s = finite_number(s, "elapsed_s", path, "steady solve");
-    const double order = finite_number(s, "order", path, "steady solve");
-    if (order != 1.0 && order != 2.0) fail("{}: the hopf checkpoint's steady order is {}, not 1 or 2", path, order);
-    steady_.order = static_cast<int>(order);
-    if (!(steady_.cfl > 0.0) || !(steady_.residual0 > 0.0))
-      fail("{}: the hopf checkpoint's steady CFL and initial residual must be positive", path);
-    const std::string state = dir_ + "/steady.bin";
-    const std::uintmax_t bytes = check_input_file(state, "hopf checkpoint state", kMaxGridInputBytes);
-    if (bytes != n_flow * sizeof(double))
-      fail("{}: the hopf checkpoint's steady flow has {} bytes; this grid's flow needs {}", state, bytes,
-           n_flow * sizeof(double));
-    std::ifstream in(state, std::ios::binary);
-    steady_.wf.resize(n_flow);
-    read_finite(in, steady_.wf.data(), n_flow, state, "steady flow");
-  }
-  if (j.contains("start")) {
-    const nlohmann::json& st = j["start"];
-    if (!st.is_object() || !st.contains("info") || !st["info"].is_object())
-      fail("{}: the hopf checkpoint's 'start' must be an object with an object 'info'", path);
-    start_.mu = finite_number(st, "mu", path, "start");
-    start_.omega = finite_number(st, "omega", path, "start");
-    const double size = finite_number(st, "size", path, "start");
-    if (!(start_.omega > 0.0) || size < static_cast<double>(n_flow) || size > static_cast<double>(n_flow) + 1e6 ||
-        size != std::floor(size))
-      fail("{}: the hopf checkpoint's start has omega {} and {} unknowns (the flow alone has {})", path, start_.omega,
-           size, n_flow);
-    const std::string state = dir_ + "/start.bin";
-    const std::size_t n = static_cast<std::size_t>(size);
-    const std::uintmax_t bytes = check_input_file(state, "hopf checkpoint start", kMaxGridInputBytes);
-    if (bytes != 3 * n * sizeof(double))
-      fail("{}: the hopf checkpoint's start has {} bytes; {} unknowns need {}", state, bytes, n,
-           3 * n * sizeof(double));
-    std::ifstream in(state, std::ios::binary);
-    for (auto* v : {&start_.P1, &start_.P2, &start_.q}) {
-      v->resize(n);
-      read_finite(in, v->data(), n, state, "start vector");
-    }
-    start_info_ = st["info"];
-    start_size_ = n;
-  }
-  if (j.contains("transfer")) {
-    const nlohmann::json& t = j["transfer"];
-    if (!t.is_array()) fail("{}: the hopf checkpoint's 'transfer' must be an array", path);
-    for (std::size_t e = 0; e < t.size(); ++e) {
-      const nlohmann::json& h = t[e];
-      const std::string where = fmt::format("transfer entry {}", e + 1);
-      if (!h.is_object()) fail("{}: the hopf checkpoint's {} is not an object", path, where);
-      const double omega = finite_number(h, "omega", path, where.c_str());
-      const double rows = finite_number(h, "rows", path, where.c_str()),
-                   cols = finite_number(h, "cols", path, where.c_str());
-      if (!(omega > 0.0) || rows < 1 || cols < 1 || rows > 1000 || cols > 1000 || rows != std::floor(rows) ||
-          cols != std::floor(cols))
-        fail("{}: the hopf checkpoint's {} has omega {} and a {} x {} matrix", path, where, omega, rows, cols);
-      const std::size_t size = static_cast<std::size_t>(rows * cols);
-      for (const char* part : {"re", "im"})
-        if (!h.contains(part) || !h[part].is_array() || h[part].size() != size)
-          fail("{}: the hopf checkpoint's {} needs '{}' with {} numbers", path, where, part, size);
-      Eigen::MatrixXcd H(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
-      for (std::size_t i = 0; i < size; ++i) {
-        const nlohmann::json &re = h["re"][i], &im = h["im"][i];
-        if (!re.is_number() || !im.is_number() || !std::isfinite(re.get<double>()) || !std::isfinite(im.get<double>()))
-          fail("{}: the hopf checkpoint's {} has a non-finite entry ({})", path, where, i + 1);
-        H(static_cast<Eigen::Index>(i) / H.cols(), static_cast<Eigen::Index>(i) % H.cols()) = {re.get<double>(),
-                                                                                               im.get<double>()};
-      }
-      transfer_[omega] = H;
-    }
-  }
+  if (j.contains("steady")) read_steady(j["steady"], path, n_flow);
+  if (j.contains("start")) read_start(j["start"], path, n_flow);
+  if (j.contains("transfer")) read_transfer(j["transfer"], path);
 }
 
 void PointCheckpoint::save_steady(const std::vector<double>& wf, bool converged, int order, double cfl,

@@ -6,6 +6,7 @@
 
 namespace aerohopf::flutter {
 
+// Kept whole: the [trace] keys as one list, in the order docs/case_file.md shows them.
 const TableSchema& trace_schema() {
   static const TableSchema t = [] {
     const TraceCase d;

@@ -61,6 +61,7 @@
 #include "aerohopf/stability/hopf_system.hpp"
 #include "aerohopf/structure/pitch_plunge.hpp"
 #include "aerohopf/structure/structural_model.hpp"
+#include "test_support.hpp"
 
 namespace aerohopf::stability {
 namespace {
@@ -202,15 +203,7 @@ HopfOptions tight(std::size_t k) {
   return o;
 }
 
-// Observed order log(r_{k+1}/r_k) / log(r_k/r_{k-1}) of the last triple above round-off (1e-13).
-double observed_order(const std::vector<double>& r) {
-  double order = 0.0;
-  for (std::size_t k = 1; k + 1 < r.size(); ++k) {
-    if (r[k + 1] < 1e-13 || r[k] >= r[k - 1]) continue;
-    order = std::log(r[k + 1] / r[k]) / std::log(r[k] / r[k - 1]);
-  }
-  return order;
-}
+using aerohopf::testing::observed_order;
 
 void report(const char* name, const HopfResult& h, double mu_star, double om_star) {
   std::cout << std::setprecision(15) << name << ": parameter = " << h.mu << " (rel err "

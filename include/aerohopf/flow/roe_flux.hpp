@@ -20,6 +20,7 @@ namespace aerohopf::flow {
 /// point, or w = 0 where the flow runs along the face), and none at |lam| = d. Harten's fix and
 /// Osher's path are only once differentiable there, so the Jacobian A(w) of a residual built on
 /// them has corners in w, and so does a Hopf curve, which is defined through A(w).
+/// Kept whole: one formula, from the Roe average through the wave strengths to the upwind sum.
 template <class T, class G>
 Cons<T> roe_flux(const Cons<T>& UL, const Cons<T>& UR, const FaceGeomT<G>& f, double entropy_fix = 0.1,
                  bool smooth = false) {

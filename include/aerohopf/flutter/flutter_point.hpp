@@ -68,4 +68,7 @@ stability::HopfResult solve_flutter_point(const HopfCase& hc, const coupling::Ae
 /// mach, mu, speed_ratio, omega, fsi, freq_ratio, k, mass_ratio and (wings) U_inf, rho_inf,
 /// omega_rad_s, freq_hz (pitch-plunge: u_star).
 nlohmann::json flutter_quantities(const HopfModel& m, double mach, double mu, double r, double omega);
+/// The largest displacement, in root chords, of the grid deflected by the modal coordinates q
+/// (the static aeroelastic equilibrium of a wing at incidence).
+double largest_displacement(const coupling::AeroelasticSystem& sys, const std::vector<double>& q);
 }  // namespace aerohopf::flutter

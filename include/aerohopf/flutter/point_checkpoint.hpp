@@ -56,6 +56,10 @@ class PointCheckpoint {
 
  private:
   void write_head() const;
+  /// The checkpoint's entries, checked (`path` names point.json in the messages).
+  void read_steady(const nlohmann::json& s, const std::string& path, std::size_t n_flow);
+  void read_start(const nlohmann::json& st, const std::string& path, std::size_t n_flow);
+  void read_transfer(const nlohmann::json& t, const std::string& path);
   std::string dir_;
   nlohmann::json identity_;
   Steady steady_;
