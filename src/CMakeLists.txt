@@ -56,7 +56,8 @@ aerohopf_module(flow
 # Generic stability core (issue 5): DynamicalSystem, eigen start, Hopf system, steady state.
 aerohopf_module(stability
   SOURCES stability/dynamical_system.cpp stability/shifted_lu.cpp stability/eigen_start.cpp stability/newton_krylov.cpp
-          stability/kinsol_flags.cpp stability/steady_state.cpp stability/hopf_operator.cpp stability/hopf_solver.cpp
+          stability/kinsol_flags.cpp stability/pseudo_transient.cpp stability/steady_state.cpp stability/hopf_operator.cpp
+          stability/hopf_solver.cpp
           stability/hopf_bracket.cpp stability/hopf_continuation.cpp stability/hopf_extended.cpp
           stability/hopf_sequenced.cpp
   PUBLIC_DEPS aerohopf::linalg aerohopf::sundials

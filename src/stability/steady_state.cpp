@@ -1,5 +1,6 @@
-// solve_steady_state: optional pseudo-transient continuation (GMRES on A - I/dt, preconditioned
-// by the shifted solver at sigma = 1/dt), then KINSOL Newton-Krylov preconditioned at sigma = 0.
+// solve_steady_state: optional pseudo-transient continuation (the pseudo_transient driver, GMRES
+// on A - I/dt preconditioned by the shifted solver at sigma = 1/dt), then KINSOL Newton-Krylov
+// preconditioned at sigma = 0.
 #include "aerohopf/stability/steady_state.hpp"
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <memory>
 
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/stability/pseudo_transient.hpp"
 #include "aerohopf/sundials/krylov.hpp"
 
 namespace aerohopf::stability {
@@ -15,9 +17,14 @@ namespace sun = aerohopf::sundials;
 
 namespace {
 
-double max_norm(const std::vector<double>& v) {
-  double m = 0.0;
-  for (double x : v) m = std::max(m, std::abs(x));
+/// max |v_i| and its entry (a NaN entry is passed over).
+PtcNorm max_norm(const std::vector<double>& v) {
+  PtcNorm m;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (std::abs(v[i]) > m.value) {
+      m.value = std::abs(v[i]);
+      m.worst = i;
+    }
   return m;
 }
 
@@ -26,37 +33,52 @@ void real_solve(ShiftedSolver& s, const double* r, double* z, std::vector<double
   s.solve(r, zero.data(), z, zi.data());
 }
 
-/// PTC steps from w; returns the number taken. Throws aerohopf::Error if a step fails.
-int pseudo_transient(const DynamicalSystem& sys, std::vector<double>& w, const std::vector<double>& p,
-                     const SteadyStateOptions& o, sun::Context& ctx) {
+/// The PTC phase on the pseudo_transient driver: GMRES on A - I/dt preconditioned by the shifted
+/// solver at sigma = 1/dt, dt by switched evolution relaxation, the max norm. Returns the steps
+/// taken; throws aerohopf::Error if a linear solve fails or the driver gives up.
+int pseudo_transient_phase(const DynamicalSystem& sys, std::vector<double>& w, const std::vector<double>& p,
+                           const SteadyStateOptions& o, sun::Context& ctx) {
   const std::size_t n = sys.size();
-  std::vector<double> r(n), rhs(n), dw(n), zero(n, 0.0), zi(n);
+  std::vector<double> rhs(n), zero(n, 0.0), zi(n);
   sun::KrylovOptions ko;
   ko.rel_tol = 1e-3;
   sun::KrylovSolver gmres(ctx, static_cast<sun::index>(n), ko);
-  sys.rhs(w.data(), p, r.data());
-  const double r0 = max_norm(r);
-  double dt = o.dt_start, r_prev = r0;
-  int k = 0;
-  for (; k < o.max_ptc_steps && max_norm(r) > o.ptc_drop * r0 && max_norm(r) > o.newton.ftol; ++k) {
-    auto pre = sys.shifted_solver(w.data(), p, 1.0 / dt, o.preconditioner_level);
-    const auto a = [&](const double* x, double* y) {
-      sys.jacobian_times(w.data(), p, x, y);
-      for (std::size_t i = 0; i < n; ++i) y[i] -= x[i] / dt;
+  PseudoTransientProblem pb;
+  pb.residual = [&](const std::vector<double>& x, std::vector<double>& r) { sys.rhs(x.data(), p, r.data()); };
+  pb.norm = max_norm;
+  pb.describe = [](const std::vector<double>&, const PtcNorm& m) {
+    return fmt::format("largest |R| in entry {}", m.worst);
+  };
+  pb.solve = [&](const std::vector<double>& x, const std::vector<double>& r, const PtcStepInfo& info,
+                 std::vector<double>& dw) {
+    const double dt = info.size;
+    auto pre = sys.shifted_solver(x.data(), p, 1.0 / dt, o.preconditioner_level);
+    const auto a = [&](const double* v, double* y) {
+      sys.jacobian_times(x.data(), p, v, y);
+      for (std::size_t i = 0; i < n; ++i) y[i] -= v[i] / dt;
     };
     sun::KrylovSolver::Apply m;
-    if (pre) m = [&](const double* x, double* y) { real_solve(*pre, x, y, zero, zi); };
+    if (pre) m = [&](const double* v, double* y) { real_solve(*pre, v, y, zero, zi); };
     for (std::size_t i = 0; i < n; ++i) rhs[i] = -r[i];
-    std::fill(dw.begin(), dw.end(), 0.0);
     const auto lin = gmres.solve(a, m, rhs.data(), dw.data());
-    if (!lin.converged) fail("solve_steady_state: pseudo-time step {} (dt = {:.3g}): {}", k, dt, lin.message);
-    for (std::size_t i = 0; i < n; ++i) w[i] += dw[i];
-    sys.rhs(w.data(), p, r.data());
-    const double rn = max_norm(r);
-    dt = std::min(o.dt_max, dt * r_prev / std::max(rn, 1e-300));
-    r_prev = rn;
-  }
-  return k;
+    if (!lin.converged)
+      fail("solve_steady_state: pseudo-time step {} (dt = {:.3g}): {}", info.step - 1, dt, lin.message);
+    return PtcLinearResult{
+        true, lin.iterations, lin.initial_residual > 0 ? lin.final_residual / lin.initial_residual : 0.0, {}};
+  };
+  pb.next_size = [&](const PtcAccepted& a) {
+    return std::min(o.dt_max, a.size * a.residual_old / std::max(a.residual_new, 1e-300));
+  };
+  PseudoTransientOptions po;
+  po.size_start = o.dt_start;
+  po.max_steps = o.max_ptc_steps;
+  po.drop_orders = -std::log10(o.ptc_drop);
+  po.target_residual = o.newton.ftol;
+  po.size_name = "dt";
+  po.linear_name = "GMRES";
+  const PseudoTransientResult res = pseudo_transient(pb, w, po);
+  if (res.status == PtcStatus::Failed) fail("solve_steady_state: pseudo-transient continuation: {}", res.message);
+  return res.steps;
 }
 
 }  // namespace
@@ -68,7 +90,7 @@ SteadyStateResult solve_steady_state(const DynamicalSystem& sys, std::vector<dou
   SteadyStateResult out;
   sun::Context ctx;
   try {
-    if (options.pseudo_transient) out.ptc_steps = pseudo_transient(sys, w0, p, options, ctx);
+    if (options.pseudo_transient) out.ptc_steps = pseudo_transient_phase(sys, w0, p, options, ctx);
   } catch (const Error& e) {
     out.w = std::move(w0);
     out.message = e.what();

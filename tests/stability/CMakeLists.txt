@@ -3,6 +3,7 @@ aerohopf_test(test_stability_eigen_start verification test_eigen_start.cpp)
 aerohopf_test(test_stability_hopf verification test_hopf.cpp)
 aerohopf_test(test_stability_hopf_failures unit test_hopf_failures.cpp)
 aerohopf_test(test_stability_steady_state verification test_steady_state.cpp)
+aerohopf_test(test_stability_pseudo_transient unit test_pseudo_transient.cpp)
 aerohopf_test(test_stability_typical_section verification test_typical_section.cpp)
 aerohopf_test(test_stability_hopf_bracket verification test_hopf_bracket.cpp)
 aerohopf_test(test_stability_hopf_continuation verification test_hopf_continuation.cpp

@@ -1,7 +1,8 @@
 #pragma once
 // Steady state R(w, p) = 0 of a DynamicalSystem: KINSOL Newton-Krylov with line search,
 // right-preconditioned by the system's shifted solver at sigma = 0, optionally preceded by
-// pseudo-transient continuation (I/dt - A) dw = R with a growing time step (SER).
+// pseudo-transient continuation (I/dt - A) dw = R with a growing time step (SER), the loop of
+// stability/pseudo_transient.hpp.
 #include <string>
 #include <vector>
 
@@ -21,7 +22,9 @@ struct SteadyStateOptions {
   double dt_start = 0.1;          ///< first pseudo-time step
   double dt_max = 1e12;
   int max_ptc_steps = 200;
-  double ptc_drop = 1e-4;  ///< hand over to Newton once ||R||_inf <= ptc_drop ||R(w0)||_inf
+  /// Hand over to Newton once ||R||_inf has fallen by this factor from ||R(w0)||_inf (the loop's
+  /// -log10(ptc_drop) orders) or below newton.ftol.
+  double ptc_drop = 1e-4;
 };
 
 struct SteadyStateResult {
