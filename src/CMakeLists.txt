@@ -43,6 +43,16 @@ aerohopf_module(sundials
               SUNDIALS::sunlinsolklu_shared SUNDIALS::kinsol_shared SUNDIALS::cvode_shared
               SUNDIALS::ida_shared)
 
+# Generic stability core (issue 5): DynamicalSystem, eigen start, Hopf system, steady state.
+aerohopf_module(stability
+  SOURCES stability/dynamical_system.cpp stability/shifted_lu.cpp stability/eigen_start.cpp stability/newton_krylov.cpp
+          stability/kinsol_flags.cpp stability/pseudo_transient.cpp stability/steady_state.cpp stability/hopf_operator.cpp
+          stability/hopf_solver.cpp stability/hopf_bracket.cpp stability/hopf_continuation.cpp stability/hopf_extended.cpp
+          stability/hopf_sequenced.cpp
+  PUBLIC_DEPS aerohopf::linalg aerohopf::sundials
+  PRIVATE_DEPS ${AEROHOPF_UMFPACK_LIBRARIES})
+target_include_directories(aerohopf_stability PRIVATE ${AEROHOPF_KLU_INCLUDE_DIR})
+
 aerohopf_module(structure
   SOURCES structure/plate_fe.cpp structure/modal_model.cpp structure/mode_files.cpp
           structure/structure_options.cpp structure/structural_model.cpp structure/pitch_plunge.cpp
@@ -50,19 +60,9 @@ aerohopf_module(structure
 
 aerohopf_module(flow
   SOURCES flow/flux.cpp flow/flow_options.cpp flow/geometry.cpp flow/ghosts.cpp flow/euler_system.cpp
-          flow/jacobian.cpp flow/multigrid_levels.cpp flow/steady_solver.cpp flow/forces.cpp flow/grid_derivative.cpp
-  PUBLIC_DEPS aerohopf::grid aerohopf::linalg aerohopf::sundials)
-
-# Generic stability core (issue 5): DynamicalSystem, eigen start, Hopf system, steady state.
-aerohopf_module(stability
-  SOURCES stability/dynamical_system.cpp stability/shifted_lu.cpp stability/eigen_start.cpp stability/newton_krylov.cpp
-          stability/kinsol_flags.cpp stability/pseudo_transient.cpp stability/steady_state.cpp stability/hopf_operator.cpp
-          stability/hopf_solver.cpp
-          stability/hopf_bracket.cpp stability/hopf_continuation.cpp stability/hopf_extended.cpp
-          stability/hopf_sequenced.cpp
-  PUBLIC_DEPS aerohopf::linalg aerohopf::sundials
-  PRIVATE_DEPS ${AEROHOPF_UMFPACK_LIBRARIES})
-target_include_directories(aerohopf_stability PRIVATE ${AEROHOPF_KLU_INCLUDE_DIR})
+          flow/jacobian.cpp flow/multigrid_levels.cpp flow/steady_solver.cpp flow/steady_linear.cpp flow/forces.cpp
+          flow/grid_derivative.cpp
+  PUBLIC_DEPS aerohopf::grid aerohopf::linalg aerohopf::sundials aerohopf::stability)
 
 aerohopf_module(coupling
   SOURCES coupling/cvt.cpp coupling/mesh_motion.cpp coupling/surface_modes.cpp coupling/generalized_forces.cpp

@@ -5,11 +5,9 @@
 
 #include "aerohopf/core/error.hpp"
 #include "aerohopf/core/resources.hpp"
-#include "aerohopf/flow/jacobian.hpp"
 #include "aerohopf/flow/multigrid_levels.hpp"
-#include "aerohopf/linalg/block_ilu.hpp"
-#include "aerohopf/linalg/multigrid.hpp"
-#include "aerohopf/sundials/krylov.hpp"
+#include "aerohopf/stability/pseudo_transient.hpp"
+#include "steady_linear.hpp"
 
 namespace aerohopf::flow {
 
@@ -192,255 +190,131 @@ double relaxation(const std::vector<double>& w, const std::vector<double>& dw, d
   return alpha;
 }
 
-std::string where(const EulerSystem& sys, const ResidualNorm& n) {
+/// The cell and equation of a residual entry, for messages.
+std::string where(const EulerSystem& sys, std::size_t entry) {
   static const char* names[] = {"mass", "x-momentum", "y-momentum", "z-momentum", "energy"};
-  const auto [b, ijk] = sys.locate(n.worst_cell);
+  const auto [b, ijk] = sys.locate(entry / kNumVars);
   const auto& m = sys.geometry()[b].metrics;
   const Vec3 x = m.centroid[m.cell_index(ijk[0], ijk[1], ijk[2])];
   return fmt::format(
       "largest residual in the {} equation, block {} '{}' cell (i, j, k) = {} at x = ({:.4g}, {:.4g}, {:.4g})",
-      names[n.worst_var], b + 1, sys.grid().blocks[b].name(), grid::to_string(ijk), x[0], x[1], x[2]);
+      names[entry % kNumVars], b + 1, sys.grid().blocks[b].name(), grid::to_string(ijk), x[0], x[1], x[2]);
 }
 
-/// The PTC Newton-Krylov loop with the block ILU preconditioner stored as T.
+/// Switched evolution relaxation, bounded: the CFL follows the residual's fall, keeps growing
+/// through a mild transient rise, and shrinks only when the residual jumps. A linear solve that
+/// missed its tolerance means the CFL outran the preconditioner: hold it. A relaxed update means
+/// the linearisation was trusted too far: shrink the pseudo-time step.
+double next_cfl(const SteadyOptions& opts, const stability::PtcAccepted& a) {
+  const double ratio = a.residual_old / std::max(a.residual_new, 1e-300);
+  double growth = std::clamp(1.5 * std::pow(ratio, opts.cfl_exponent), 0.5, 10.0);
+  if (!a.linear->converged) growth = std::min(growth, 1.0);
+  if (a.relaxation < 1.0) growth = std::min(growth, std::max(0.1, a.relaxation));
+  return std::min(opts.cfl_max, a.size * growth);
+}
+
+/// The loop's options: a trial is rejected if its residual grew 1000-fold, the CFL is cut by 10,
+/// stalls count from stall_cfl (default 1e4 cfl_start) on.
+stability::PseudoTransientOptions loop_options(const SteadyOptions& opts, const Stopwatch& clock) {
+  stability::PseudoTransientOptions o;
+  o.size_start = opts.cfl_start;
+  o.max_steps = opts.max_steps;
+  o.drop_orders = opts.drop_orders;
+  o.target_residual = opts.target_residual;
+  o.max_residual_growth = 1e3;
+  o.max_retries = opts.max_retries;
+  o.cut = 0.1;
+  o.stall_steps = opts.stall_steps;
+  o.stall_size = opts.stall_cfl > 0.0 ? opts.stall_cfl : 1e4 * opts.cfl_start;
+  o.stall_linear_drop = 0.9;
+  o.size_name = "CFL";
+  o.linear_name = "GMRES";
+  o.clock = &clock;
+  return o;
+}
+
+/// A step of the loop as the flow reports it: before the order switch (stage 0) at the start-up
+/// order.
+SteadyStep steady_step(const stability::PtcStep& s, int startup_order, int final_order) {
+  SteadyStep st;
+  st.step = s.step;
+  st.order = s.stage == 0 ? startup_order : final_order;
+  st.residual = s.residual;
+  st.cfl = s.size;
+  st.linear_iterations = s.linear_iterations;
+  st.linear_drop = s.linear_drop;
+  st.relaxation = s.relaxation;
+  st.wall_s = s.wall_s;
+  return st;
+}
+
+/// The flow's hooks of the PTC loop except the step-size law: its residual and rms norm, the
+/// shifted solve, the relaxation, the physical-state check, the switch from the start-up order
+/// to the full one (with small steps again: the second-order transient, shocks sharpening and
+/// moving, needs them).
+template <class T>
+stability::PseudoTransientProblem flow_problem(EulerSystem& sys, const SteadyOptions& opts,
+                                               detail::SteadyLinearSolver<T>& linear, int& order, int final_order) {
+  using stability::PtcStage;
+  stability::PseudoTransientProblem pb;
+  pb.residual = [&sys](const std::vector<double>& x, std::vector<double>& r) { sys.residual(x.data(), r.data()); };
+  pb.norm = [&sys](const std::vector<double>& r) {
+    const ResidualNorm n = residual_norm(sys, r);
+    return stability::PtcNorm{n.l2, kNumVars * n.worst_cell + static_cast<std::size_t>(n.worst_var)};
+  };
+  pb.describe = [&sys](const std::vector<double>&, const stability::PtcNorm& n) { return where(sys, n.worst); };
+  pb.solve = [&linear](const std::vector<double>& x, const std::vector<double>& r, const stability::PtcStepInfo& info,
+                       std::vector<double>& dw) { return linear.solve(x.data(), r.data(), info, dw.data()); };
+  pb.relaxation = [&opts](const std::vector<double>& x, const std::vector<double>& dw) {
+    return relaxation(x, dw, opts.max_change);
+  };
+  pb.admissible = physical_state;
+  pb.next_size = [&opts](const stability::PtcAccepted& a) { return next_cfl(opts, a); };
+  pb.stage = [&sys, &opts, &linear, &order, final_order](double drop_orders, double& cfl) {
+    if (order == final_order) return PtcStage::Final;
+    if (drop_orders < opts.startup_drop) return PtcStage::Startup;
+    order = final_order;
+    FlowOptions fo = sys.options();
+    fo.order = order;
+    sys.set_options(fo);
+    cfl = std::max(opts.cfl_start, 1e-2 * cfl);
+    linear.refresh();
+    return PtcStage::Switched;
+  };
+  return pb;
+}
+
+/// The PTC Newton-Krylov solve with the block ILU preconditioner stored as T: first order during
+/// the start-up, then the system's order.
 template <class T>
 SteadyResult solve_steady_in(EulerSystem& sys, std::vector<double>& w, const SteadyOptions& opts,
                              const std::function<void(const SteadyStep&)>& progress) {
-  Stopwatch clock;
-  const std::size_t n = sys.size();
+  const Stopwatch clock;
   const int final_order = sys.options().order;
+  const int startup_order = std::min(opts.startup_order, final_order);
+  int order = startup_order;
   FlowOptions fo = sys.options();
-  int order = std::min(opts.startup_order, final_order);
   fo.order = order;
   sys.set_options(fo);
-
-  std::vector<double> r(n), dw(n), rhs(n), wt(n), scratch;
-  const bool keep_a1 = opts.op == NewtonOperator::FirstOrder;  // A1 is then also the operator
-  const bool multigrid = opts.multigrid.used_for(sys.n_cells());
-  // A1 in double when it is the operator; otherwise only the preconditioner's matrix in T.
-  BlockMatrix A1;
-  linalg::BlockSparseMatrix<kNumVars, T> P;
-  if (keep_a1)
-    A1 = BlockMatrix(jacobian_pattern(sys, 1));
-  else
-    // (The multigrid's D-ILU smoothers work on the Jacobian's own pattern: no fill.)
-    P = linalg::BlockSparseMatrix<kNumVars, T>(
-        linalg::ilu_fill_pattern(jacobian_pattern(sys, 1), multigrid ? 0 : opts.preconditioner_fill));
-  std::unique_ptr<BlockMatrix> J2;
-  if (opts.op == NewtonOperator::Exact) J2 = std::make_unique<BlockMatrix>(jacobian_pattern(sys, 2));
-  linalg::BlockIlu0<kNumVars, T> ilu;
-  // Multigrid (float only): its V-cycle multiplies by the Newton matrix, so that matrix is kept
-  // (in P itself, or in M when P is kept between assemblies) beside the smoothers' factors.
-  std::unique_ptr<linalg::AggregationMultigrid<kNumVars>> mg;
-  linalg::BlockSparseMatrix<kNumVars, T> M;
-  if constexpr (std::is_same_v<T, float>) {
-    if (multigrid && !keep_a1)
-      mg = std::make_unique<linalg::AggregationMultigrid<kNumVars>>(multigrid_levels(sys, opts.multigrid),
-                                                                    opts.multigrid.cycle);
-  }
-  sundials::Context ctx;
-  sundials::KrylovOptions ko;
-  ko.restart = opts.krylov_restart;
-  ko.max_iters = opts.krylov_max_iters;
-  ko.rel_tol = opts.krylov_tol;
-  if (sys.n_cells() >= opts.float_basis_cells) ko.method = sundials::KrylovOptions::Method::FloatGmres;
-  sundials::KrylovSolver gmres(ctx, static_cast<sundials::index>(n), ko);
-
+  detail::SteadyLinearSolver<T> linear(sys, opts);
+  const stability::PseudoTransientProblem pb = flow_problem(sys, opts, linear, order, final_order);
+  const auto report = [&](const stability::PtcStep& s) {
+    if (progress) progress(steady_step(s, startup_order, final_order));
+  };
+  const stability::PseudoTransientResult r = stability::pseudo_transient(pb, w, loop_options(opts, clock), report);
   SteadyResult res;
-  sys.residual(w.data(), r.data());
-  ResidualNorm rn = residual_norm(sys, r);
-  res.residual0 = rn.l2;
-  if (!std::isfinite(rn.l2)) {
-    res.message = "the initial residual is not finite: " + where(sys, rn);
-    return res;
-  }
-  double cfl = opts.cfl_start;
-  int cuts = 0;  // consecutive CFL cuts after failed steps
-  int since_jacobian = 0;
-  double best = 1e300;
-  int since_best = 0;
-  const double stall_cfl = opts.stall_cfl > 0.0 ? opts.stall_cfl : 1e4 * opts.cfl_start;
-  bool refresh_jacobian = true;
-  for (int step = 1; step <= opts.max_steps; ++step) {
-    res.residual = rn.l2;
-    res.drop_orders = std::log10(res.residual0 / std::max(rn.l2, 1e-300));
-    if (order == final_order &&
-        (res.drop_orders >= opts.drop_orders || (opts.target_residual > 0.0 && rn.l2 <= opts.target_residual))) {
-      res.converged = true;
-      break;
-    }
-    if (order < final_order && res.drop_orders >= opts.startup_drop) {
-      order = final_order;  // switch to the full scheme; its residual is larger again
-      fo.order = order;
-      sys.set_options(fo);
-      sys.residual(w.data(), r.data());
-      rn = residual_norm(sys, r);
-      res.residual0 = std::max(res.residual0, rn.l2);
-      // The second-order transient (shocks sharpening and moving) needs small steps again.
-      cfl = std::max(opts.cfl_start, 1e-2 * cfl);
-      refresh_jacobian = true;
-      continue;
-    }
-    SteadyStep st;
-    st.step = step;
-    st.order = order;
-    st.residual = rn.l2;
-    st.cfl = cfl;
-    const std::vector<double> lam = spectral_radius(sys, w.data());
-    std::vector<double> shift(sys.n_cells());
-    for (std::size_t c = 0; c < sys.n_cells(); ++c) shift[c] = lam[c] / (cfl * sys.volume(c));  // 1/dt
-
-    Stopwatch t;
-    // M = diag(1/dt) - A1 (A = dR/dw has negative eigenvalues for a stable state).
-    const auto shift_in_place = [&](auto& J) {
-      for (int idx = 0; idx < J.nnz_blocks(); ++idx) J.block_at(idx) *= -1;
-      J.add_to_diagonal(shift);
-    };
-    // A kept Jacobian is reassembled every `interval` steps, and after an order switch, a CFL
-    // cut or a failed linear solve.
-    const auto update = [&](auto& J, int interval) {
-      if (++since_jacobian >= interval || refresh_jacobian) {
-        assemble_jacobian(sys, w.data(), 1, J);
-        ++res.jacobian_updates;
-        since_jacobian = 0;
-        refresh_jacobian = false;
-      }
-      res.jacobian_s += t.seconds();
-      t.reset();
-    };
-    try {
-      if (keep_a1) {
-        // A1 is also the operator; M is formed in place for the factorisation and undone afterwards.
-        update(A1, opts.jacobian_interval);
-        shift_in_place(A1);
-        ilu.factor(A1);
-        shift_in_place(A1);  // -(S - A1) + S = A1 again
-      } else if (mg) {
-        if constexpr (std::is_same_v<T, float>) {
-          update(P, opts.preconditioner_interval);
-          if (opts.preconditioner_interval > 1) {
-            M = P;
-            shift_in_place(M);
-            mg->factor(M);
-          } else {
-            shift_in_place(P);  // reassembled at the next step
-            mg->factor(P);
-          }
-        }
-      } else if (opts.preconditioner_interval > 1) {
-        // Near convergence the Jacobian hardly moves (a trace's warm start, AGARD coarse: 0.5 s an
-        // assembly, a third of a step).
-        update(P, opts.preconditioner_interval);
-        ilu.factor_diagonal_minus(P, shift);
-      } else {
-        // The preconditioner is factorised in the Jacobian's own storage: one block matrix in
-        // memory, not two (the Jacobian is assembled afresh every step).
-        ilu.release();
-        update(P, 1);
-        shift_in_place(P);
-        ilu.factor(std::move(P));
-      }
-    } catch (const linalg::SingularPivot& e) {
-      if (mg && mg->failed_level() > 0)
-        fail("steady step {} (CFL {:.3g}): {} of the multigrid preconditioner's coarse level {} ({} aggregated cells)",
-             step, cfl, e.what(), mg->failed_level(), mg->level_rows(mg->failed_level()));
-      fail("steady step {} (CFL {:.3g}): {}, at {}", step, cfl, e.what(),
-           sys.cell_name(static_cast<std::size_t>(e.row())));
-    }
-    res.ilu_s += t.seconds();
-    const bool exact_assembled = J2 && order == 2;
-    if (exact_assembled) {
-      t.reset();
-      assemble_jacobian(sys, w.data(), 2, *J2);
-      res.jacobian_s += t.seconds();
-    }
-
-    const auto apply = [&](const double* x, double* y) {
-      if (opts.op == NewtonOperator::FirstOrder) {
-        A1.multiply(x, y);
-      } else if (exact_assembled) {
-        J2->multiply(x, y);
-      } else {
-        matrix_free_product(sys, w.data(), x, y, scratch);
-      }
-      for (std::size_t c = 0; c < sys.n_cells(); ++c)
-        for (int v = 0; v < kNumVars; ++v) y[kNumVars * c + v] = shift[c] * x[kNumVars * c + v] - y[kNumVars * c + v];
-    };
-    const auto precond = [&](const double* x, double* y) {
-      if (mg)
-        mg->solve(x, y);
-      else
-        ilu.solve(x, y);
-    };
-    std::fill(dw.begin(), dw.end(), 0.0);
-    t.reset();
-    const sundials::KrylovResult kr = gmres.solve(apply, precond, r.data(), dw.data());
-    res.krylov_s += t.seconds();
-    st.linear_iterations = kr.iterations;
-    st.linear_drop = kr.initial_residual > 0 ? kr.final_residual / kr.initial_residual : 0.0;
-    res.linear_iterations += kr.iterations;
-
-    st.relaxation = relaxation(w, dw, opts.max_change);
-    for (std::size_t i = 0; i < n; ++i) wt[i] = w[i] + st.relaxation * dw[i];
-    bool ok = physical_state(wt);
-    ResidualNorm rt;
-    if (ok) {
-      sys.residual(wt.data(), rhs.data());
-      rt = residual_norm(sys, rhs);
-      ok = std::isfinite(rt.l2) && rt.l2 < 1e3 * rn.l2;
-    }
-    if (!ok) {
-      if (++cuts > opts.max_retries) {
-        res.message = fmt::format("step {} failed at CFL {:.3g} after {} CFL cuts (GMRES: {}): {}", step, cfl,
-                                  opts.max_retries, kr.message.empty() ? "ok" : kr.message, where(sys, rn));
-        break;
-      }
-      cfl *= 0.1;
-      refresh_jacobian = true;
-      continue;
-    }
-    cuts = 0;
-    // Switched evolution relaxation, bounded: the CFL follows the residual's fall, keeps growing
-    // through a mild transient rise, and shrinks only when the residual jumps.
-    // A linear solve that missed its tolerance means the CFL outran the preconditioner: hold it.
-    const double ratio = rn.l2 / std::max(rt.l2, 1e-300);
-    double growth = std::clamp(1.5 * std::pow(ratio, opts.cfl_exponent), 0.5, 10.0);
-    if (!kr.converged) {
-      growth = std::min(growth, 1.0);
-      refresh_jacobian = true;
-    }
-    // A relaxed update means the linearisation was trusted too far: shrink the pseudo-time step.
-    if (st.relaxation < 1.0) growth = std::min(growth, std::max(0.1, st.relaxation));
-    cfl = std::min(opts.cfl_max, cfl * growth);
-    w.swap(wt);
-    r.swap(rhs);
-    rn = rt;
-    res.steps = step;
-    st.wall_s = clock.seconds();
-    res.history.push_back(st);
-    if (progress) progress(st);
-    // At the largest CFL the residual can only fall to the round-off floor; stop when it has not
-    // set a new minimum for a while, and say so.
-    if (rn.l2 < best) {
-      best = rn.l2;
-      since_best = 0;
-    } else if ((cfl >= stall_cfl || st.linear_drop > 0.9) && ++since_best >= opts.stall_steps) {
-      // Counted in the Newton regime, and at any CFL for steps whose GMRES made next to no
-      // progress: such a step leaves w as it was and holds the CFL, so the solve would repeat it
-      // until max_steps (a start with the wrong free stream, see shift_state).
-      const double target = std::max(res.residual0 * std::pow(10.0, -opts.drop_orders), opts.target_residual);
-      res.message = fmt::format(
-          "stalled at CFL {:.3g}: no new residual minimum in {} steps (residual {:.3e}, best {:.3e}, "
-          "target {:.3e}); {}",
-          cfl, opts.stall_steps, rn.l2, best, target, where(sys, rn));
-      break;
-    }
-  }
-  res.residual = rn.l2;
-  res.drop_orders = std::log10(res.residual0 / std::max(rn.l2, 1e-300));
-  if (!res.converged && res.message.empty())
-    res.message = fmt::format("not converged in {} steps: residual dropped {:.2f} of {:.1f} orders; {}", opts.max_steps,
-                              res.drop_orders, opts.drop_orders, where(sys, rn));
+  res.converged = r.converged;
+  res.residual0 = r.residual0;
+  res.residual = r.residual;
+  res.drop_orders = r.drop_orders;
+  res.steps = r.steps;
+  res.linear_iterations = r.linear_iterations;
+  for (const stability::PtcStep& s : r.history) res.history.push_back(steady_step(s, startup_order, final_order));
+  res.message = r.message;
+  res.jacobian_s = linear.jacobian_s;
+  res.ilu_s = linear.ilu_s;
+  res.krylov_s = linear.krylov_s;
+  res.jacobian_updates = linear.jacobian_updates;
   return res;
 }
 

@@ -4,7 +4,9 @@
 // switched evolution relaxation), GMRES preconditioned by the first-order Jacobian (the
 // multigrid cycle with D-ILU smoothing by default, flow/multigrid_levels.hpp; or block ILU), and
 // the exact second-order operator applied matrix-free (or assembled), so the final steps are
-// Newton steps on the second-order residual.
+// Newton steps on the second-order residual. The loop is the stability layer's pseudo_transient
+// (stability/pseudo_transient.hpp) with the flow's hooks: residual, rms norm, shifted solve, CFL
+// law, relaxation, physical-state check and the switch from the start-up order.
 #include <functional>
 #include <string>
 #include <vector>
