@@ -96,7 +96,7 @@ stability::HopfResult hopf_point(const CaseSetup& s, const TransientModel& eq, c
   start_s = start_clock.seconds();
   Stopwatch solve_clock;
   nlohmann::json first_order;
-  const stability::HopfResult h = solve_flutter_point(s.hc, dyn, p, guess, ho, s.sopts, first_order);
+  stability::HopfResult h = solve_flutter_point(s.hc, dyn, p, guess, ho, s.sopts, first_order);
   solve_s = solve_clock.seconds();
   if (!h.converged) fail("the Hopf solve did not converge: {}", h.message);
   return h;

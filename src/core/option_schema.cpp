@@ -56,7 +56,7 @@ std::string type_column(const KeySpec& k, bool markdown) {
 }
 
 std::string default_column(const KeySpec& k, bool markdown) {
-  const std::string d = default_text(k);
+  std::string d = default_text(k);
   if (!k.computed.empty() || d.empty()) return d;
   return markdown ? code(d) : d;
 }

@@ -75,7 +75,7 @@ const TableSchema& trace_schema() {
 namespace {
 
 std::vector<double> same_length(const Section& s, const char* key, std::size_t n) {
-  const std::vector<double> v = s.numbers(key);
+  std::vector<double> v = s.numbers(key);
   if (v.size() != n) fail("{}: trace.{} has {} values, its Mach list {}", s.where(key), key, v.size(), n);
   return v;
 }

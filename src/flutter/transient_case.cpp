@@ -93,7 +93,7 @@ TransientCase read_transient_case(const CaseFile& cf) {
 
 std::vector<double> read_verify_factors(const CaseFile& cf) {
   const Section s = cf.section(verify_schema());
-  const std::vector<double> f = s.numbers("factors");
+  std::vector<double> f = s.numbers("factors");
   s.finish();
   if (f.size() < 2) fail("{}: verify.factors needs at least two values", s.where("factors"));
   for (std::size_t i = 0; i < f.size(); ++i)

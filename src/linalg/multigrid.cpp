@@ -153,7 +153,7 @@ void AggregationMultigrid<B>::cycle(int l, const double* r, double* z) const {
   lv.ilu.solve_real(r, z);
   if (l + 1 == levels()) return;
   const Aggregation& agg = aggregations_[static_cast<std::size_t>(l)];
-  Level& next = *levels_[static_cast<std::size_t>(l + 1)];
+  Level& next = *levels_[static_cast<std::size_t>(l) + 1];
   // Pre-smoothing past the first step: z += S^{-1} (r - A z).
   const auto smooth = [&] {
     a.multiply(z, lv.d.data());
@@ -347,10 +347,10 @@ void ShiftedMultigrid<B>::cycle(int l, const double* r_re, const double* r_im, d
   };
   for (int s = 1; s < opts_.smoothing; ++s) smooth();
   const Aggregation& agg = aggregations_[static_cast<std::size_t>(l)];
-  auto& cr_re = work.r_re[static_cast<std::size_t>(l + 1)];
-  auto& cr_im = work.r_im[static_cast<std::size_t>(l + 1)];
-  auto& cz_re = work.z_re[static_cast<std::size_t>(l + 1)];
-  auto& cz_im = work.z_im[static_cast<std::size_t>(l + 1)];
+  auto& cr_re = work.r_re[static_cast<std::size_t>(l) + 1];
+  auto& cr_im = work.r_im[static_cast<std::size_t>(l) + 1];
+  auto& cz_re = work.z_re[static_cast<std::size_t>(l) + 1];
+  auto& cz_im = work.z_im[static_cast<std::size_t>(l) + 1];
   for (int g = 0; g < opts_.cycle_index; ++g) {
     defect();
     restrict_rows<B>(agg, d_re, cr_re);

@@ -166,7 +166,7 @@ void SequencedCorrector::update_tangents(const Iterate& cur, int it) {
   const auto solver = [this](std::vector<double>& wh, const std::vector<double>& ph, int step, std::string& why) {
     return solve(wh, ph, step, why);
   };
-  const auto tangent = [&](std::vector<double> rp, double floor, std::size_t k, std::vector<double> z) {
+  const auto tangent = [&](std::vector<double> rp, double floor, std::size_t k, const std::vector<double>& z) {
     if (!(max_abs(rp) > floor)) return std::vector<double>();
     if (!gmres_stalled_) {
       try {

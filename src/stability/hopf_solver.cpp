@@ -114,7 +114,7 @@ std::vector<Attempt> attempt_ladder(const HopfOptions& options) {
 
 }  // namespace
 
-HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const HopfGuess& guess,
+HopfResult solve_hopf(const DynamicalSystem& sys, const std::vector<double>& p, const HopfGuess& guess,
                       const HopfOptions& options) {
   check_input(sys, p, guess, options);
   HopfResult out;

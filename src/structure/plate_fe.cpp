@@ -181,7 +181,7 @@ void PlateFeModel::build_mesh() {
   const int ni = spec_.n_chord + 1, nj = spec_.n_span + 1;
   xy_.clear();
   xc_.clear();
-  free_.assign(static_cast<std::size_t>(3 * ni * nj), 0);
+  free_.assign(3 * static_cast<std::size_t>(ni) * static_cast<std::size_t>(nj), 0);
   for (int j = 0; j < nj; ++j) {
     const double y = spec_.planform.semispan_m * j / spec_.n_span;
     for (int i = 0; i < ni; ++i) {
@@ -196,7 +196,7 @@ void PlateFeModel::build_mesh() {
     if (xc_[static_cast<std::size_t>(i)] < spec_.clamp_begin - 1e-9 ||
         xc_[static_cast<std::size_t>(i)] > spec_.clamp_end + 1e-9)
       continue;
-    for (int d = 0; d < 3; ++d) free_[static_cast<std::size_t>(3 * i + d)] = -1;
+    for (int d = 0; d < 3; ++d) free_[3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(d)] = -1;
     ++n_clamped;
   }
   AEROHOPF_CHECK(n_clamped >= 2, "plate FE: only {} root node(s) in the clamp range x/c = [{}, {}]; refine n_chord",

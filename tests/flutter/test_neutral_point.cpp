@@ -18,6 +18,7 @@ double omega(double v) { return 0.3 + (v - 0.9); }
 
 std::vector<double> map(const std::vector<double>& v, double (*f)(double)) {
   std::vector<double> y;
+  y.reserve(v.size());
   for (double x : v) y.push_back(f(x));
   return y;
 }

@@ -208,7 +208,9 @@ TEST(HopfContinuationInput, BadOptionsAreOneLineErrors) {
   const HopfResult start = circle_start(sys, HopfForm::Reduced, 0.6);
   ASSERT_TRUE(start.converged) << start.message;
   const std::vector<double> p{start.mu, 0.6};
-  const auto run = [&](ContinuationOptions o) { return [&sys, &start, p, o] { trace_hopf_branch(sys, p, start, o); }; };
+  const auto run = [&](const ContinuationOptions& o) {
+    return [&sys, &start, p, o] { trace_hopf_branch(sys, p, start, o); };
+  };
   ContinuationOptions o = circle_options(HopfForm::Reduced);
   o.k_mu = o.k_lambda = 1;
   expect_one_line_error(run(o), "k_mu and k_lambda are both 1");

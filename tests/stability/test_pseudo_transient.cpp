@@ -121,7 +121,7 @@ TEST(PseudoTransient, ResidualBlowUpIsRejected) {
   // The first solve returns a step 100 times too long: the trial's residual is 99 times larger.
   pb.solve = [&](const std::vector<double>& w, const std::vector<double>& r, const PtcStepInfo& info,
                  std::vector<double>& dw) {
-    const PtcLinearResult lin = exact(w, r, info, dw);
+    PtcLinearResult lin = exact(w, r, info, dw);
     EXPECT_EQ(info.retry, solves == 1);
     if (solves++ == 0) dw[0] = 100.0 * r[0];
     return lin;

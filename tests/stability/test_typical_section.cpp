@@ -220,7 +220,7 @@ CriticalPair critical_at(const QuasiSteadySection& sys, const std::vector<double
   const std::vector<double> w0(sys.size(), 0.0);
   EigenOptions eo;
   eo.n_wanted = 2;
-  const CriticalPair cp = find_critical_pair(sys, w0.data(), p, omegas, eo);
+  CriticalPair cp = find_critical_pair(sys, w0.data(), p, omegas, eo);
   if (!cp.found) throw Error(cp.message);
   return cp;
 }

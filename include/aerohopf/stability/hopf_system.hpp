@@ -77,7 +77,7 @@ struct HopfResult {
 /// Solves R_A(w_A) = 0 from the guess; p supplies the fixed parameters (p[k_mu] is replaced by mu).
 /// Never throws for a failed solve: the reason (KINSOL flag name, singular preconditioner, ...)
 /// is in the result. Throws aerohopf::Error for inconsistent input sizes.
-HopfResult solve_hopf(const DynamicalSystem& sys, std::vector<double> p, const HopfGuess& guess,
+HopfResult solve_hopf(const DynamicalSystem& sys, const std::vector<double>& p, const HopfGuess& guess,
                       const HopfOptions& options = {});
 
 }  // namespace aerohopf::stability

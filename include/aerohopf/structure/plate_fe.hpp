@@ -89,7 +89,9 @@ class PlateFeModel {
   /// Node positions (metres, z = 0); node (i, j) at index i + (n_chord + 1) j.
   std::vector<Eigen::Vector3d> node_points() const;
   /// Free-dof index of (node, dof) with dof 0 = w, 1 = beta_x, 2 = beta_y, or -1 if clamped.
-  int free_index(int node, int dof) const { return free_[static_cast<std::size_t>(3 * node + dof)]; }
+  int free_index(int node, int dof) const {
+    return free_[3 * static_cast<std::size_t>(node) + static_cast<std::size_t>(dof)];
+  }
   /// Total mass: integral of rho t dA (kg).
   double total_mass_kg() const { return total_mass_; }
   /// Plate thickness at chord fraction xc and span station y (metres), floor included.
