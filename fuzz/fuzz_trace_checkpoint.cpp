@@ -1,7 +1,7 @@
 // The trace checkpoint (checkpoint/trace.json and state_N.bin): the first byte picks the reader,
 // the rest is the file. 0: trace.json against a fixed problem identity (the refusals of another
 // problem); 1: trace.json against the identity it holds itself (so that the checks past the
-// identity are reached); 2: a natural trace's state file; 3: an arclength trace's branch points.
+// identity are reached); 2: a state file of one branch point (after the first point); 3: of two.
 // The state readers take their sizes from the file's own header when they are small, so that a
 // seed passes the size check and the fuzzer reaches the values behind it.
 #include <cmath>
@@ -43,10 +43,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             j["problem"].value("modes", nlohmann::json()).is_string())
           id = j["problem"];
       }
-      aerohopf::flutter::read_checkpoint_head(path, id, {"steady_target"}, {"flow_start", "warm_stalls"});
-    } else if (mode == 2) {
+      aerohopf::flutter::read_checkpoint_head(path, id, {"steady_target"}, {"points", "flow_start", "warm_stalls"});
+    } else if (mode == 2) {  // one point, as after the first
       const std::string path = aerohopf::fuzz::write_input("state_1.bin", data, size);
-      aerohopf::flutter::read_state(path, header_size(data, size, 4, 10), header_size(data, size, 5, 14));
+      std::ifstream in(path, std::ios::binary);
+      aerohopf::flutter::read_branch_point(in, header_size(data, size, 11, 14), path);
     } else {
       const std::string path = aerohopf::fuzz::write_input("state_2.bin", data, size);
       std::ifstream in(path, std::ios::binary);

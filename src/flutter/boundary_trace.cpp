@@ -1,12 +1,16 @@
-// The boundary trace's entry point and what its two methods share.
+// The boundary trace: the stability layer's continuation driven point by point (the first point,
+// the rows, the checkpoint after every point), and what its methods share.
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "aerohopf/core/atomic_file.hpp"
 #include "aerohopf/core/error.hpp"
+#include "aerohopf/core/input_file.hpp"
 #include "aerohopf/core/progress.hpp"
 #include "trace_steps.hpp"
 
@@ -76,12 +80,13 @@ flow::Cons<double> free_stream_at(const HopfModel& model, double mach) {
   return flow::free_stream(fo);
 }
 
-TraceState first_point(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts,
-                       const TraceRun& run, stability::HopfResult& h, std::vector<double>& p,
-                       const std::function<void(const TraceState&)>& on_flow) {
+FlowHistory first_point(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts,
+                        const TraceRun& run, stability::HopfResult& h, std::vector<double>& p,
+                        const std::function<void(const FlowHistory&)>& on_flow) {
   const HopfCase& hc = model.hc;
   const auto sys = model.system(t.mach_start);
-  TraceState s;
+  FlowHistory s;
+  s.mach = t.mach_start;
   flow::SteadyResult st;
   const std::vector<double> w0 = steady_equilibrium(*sys, s.wf, sopts, &st);
   s.steady_target = st.residual;
@@ -93,7 +98,6 @@ TraceState first_point(const HopfModel& model, const TraceCase& t, const flow::S
   nlohmann::json first_order;
   h = solve_flutter_point(hc, dyn, p, g, point_options(hc, hopf_options(hc, dyn, w0, p, k)), sopts, first_order);
   if (!h.converged) fail("the first point of the trace (M = {}) did not converge: {}", t.mach_start, h.message);
-  s.q = g.q;
   return s;
 }
 
@@ -120,14 +124,234 @@ void trace_progress(const TraceCase& t, double mach, std::size_t points, double 
                left.empty() ? "" : "; ", left);
 }
 
+namespace {
+
+/// The boundary trace, either method: the first point (or the resumed one or two), the
+/// continuation's options and hooks, and after every point its row and the checkpoint.
+class BranchTrace {
+ public:
+  BranchTrace(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts, const TraceRun& run,
+              nlohmann::json& rows);
+  TraceStop run();
+
+ private:
+  void resume();
+  void first();
+  void set_hooks();
+  bool on_point(const stability::HopfBranchPoint& pt);
+
+  const HopfModel& model_;
+  const TraceCase& t_;
+  const flow::SteadyOptions& sopts_;
+  const TraceRun& run_;
+  nlohmann::json& rows_;
+  MachDynamics md_;
+  const std::size_t k_;
+  stability::ContinuationOptions o_;
+  std::vector<double> p_;
+  std::unique_ptr<NaturalFlows> natural_;             // the natural method's steady flows
+  std::vector<stability::HopfBranchPoint> previous_;  // the resumed secant
+  stability::HopfResult start_;                       // the first point (a new trace)
+  std::optional<Stopwatch> first_clock_;              // from the first point's steady solve on
+  double steady_target_ = 0.0;                    // the first point's steady residual: the later equilibria's target
+  std::vector<stability::HopfBranchPoint> last_;  // the checkpoint's secant
+};
+
+/// The continuation's options from [trace], the Hopf parameter p[k] and Mach p[2]. Natural steps
+/// are in Mach itself; arclength steps in units of trace.mach_scale (or mach_start), in which the
+/// secant's turn is measured too (the Hopf parameter's and frequency's units: the first point's).
+stability::ContinuationOptions continuation_options(const TraceCase& t, std::size_t k) {
+  stability::ContinuationOptions o;
+  o.method = !t.arclength  ? stability::ContinuationMethod::Natural
+             : t.sequenced ? stability::ContinuationMethod::Sequenced
+                           : stability::ContinuationMethod::PseudoArclength;
+  o.k_mu = k;
+  o.k_lambda = 2;
+  o.lambda_end = t.mach_end;
+  const double mach_unit = !t.arclength ? 1.0 : t.mach_scale > 0.0 ? t.mach_scale : t.mach_start;
+  if (!t.arclength) o.scale[0] = o.scale[1] = o.scale[2] = 1.0;
+  o.ds0 = t.step / mach_unit;
+  o.ds_min = t.min_step / mach_unit;
+  o.ds_max = t.max_step / mach_unit;
+  o.target_newton_steps = t.target_newton_steps;
+  o.max_points = t.max_points;
+  if (!t.arclength) o.max_jump = t.max_jump;
+  o.keep_states = false;
+  return o;
+}
+
+/// U(M) / U_ref as MachDynamics takes it: for wings with a speed-of-sound table when U is not
+/// the Hopf parameter; else none (p[1] is then the parameter solved for, or constant).
+std::function<double(double)> speed_of_mach(const HopfModel& model, const TraceCase& t) {
+  if (model.hc.pitch_plunge || model.hc.sweep_speed || t.sos_mach.empty()) return {};
+  return [&t, &model](double m) { return speed_ratio_at(t, model.hc, m); };
+}
+
+// The arclength correctors keep the systems at M and M +- h (their derivatives in M); the natural
+// steps need only the current one, built with the case's dynamics options like a flutter point's.
+BranchTrace::BranchTrace(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts,
+                         const TraceRun& run, nlohmann::json& rows)
+    : model_(model),
+      t_(t),
+      sopts_(sopts),
+      run_(run),
+      rows_(rows),
+      md_(model, speed_of_mach(model, t), t.arclength ? coupling::ShiftedSolveOptions{} : model.hc.dynamics,
+          t.arclength ? 6 : 1),
+      k_(model.hc.sweep_speed ? 1 : 0),
+      o_(continuation_options(t, k_)),
+      p_{model.mu_fixed, speed_ratio_at(t, model.hc, t.mach_start), t.mach_start} {
+  if (!t.arclength) natural_ = std::make_unique<NaturalFlows>(model, t, sopts, md_);
+}
+
+void BranchTrace::resume() {
+  const std::string ck = run_.out + "/checkpoint/trace.json";
+  const nlohmann::json j =
+      read_checkpoint_head(ck, run_.identity, {"steady_target"}, {"points", "flow_start", "warm_stalls"});
+  rows_ = j.at("rows");
+  steady_target_ = j.value("steady_target", 0.0);
+  if (t_.arclength) {
+    const nlohmann::json& scale = j.at("scale");
+    if (!scale.is_array() || scale.size() != 3) fail("{}: the checkpoint's 'scale' must hold 3 numbers", ck);
+    for (std::size_t c = 0; c < 3; ++c) {
+      o_.scale[c] = scale.at(c).get<double>();
+      if (!(o_.scale[c] > 0.0)) fail("{}: the checkpoint's arclength scale {} is not positive", ck, o_.scale[c]);
+    }
+  } else {
+    natural_->flow_start.level = j.value("flow_start", 0);
+    natural_->flow_start.warm_stalls = j.value("warm_stalls", 0);
+  }
+  const int points = j.at("points").get<int>();
+  if (points < 1 || points > 2) fail("{}: the checkpoint's 'points' = {} must be 1 or 2", ck, points);
+  const std::string path = run_.out + "/checkpoint/" + j.at("state").get<std::string>();
+  check_input_file(path, "trace checkpoint state", kMaxGridInputBytes);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail("{}: cannot read the trace checkpoint", path);
+  for (int i = 0; i < points; ++i) previous_.push_back(read_branch_point(in, md_.size(), path));
+  if (in.peek() != std::char_traits<char>::eof())
+    fail("{}: the trace checkpoint has unexpected bytes at its end", path);
+  spdlog::info("trace: resuming after {} points (M = {:.4f}) from {}", rows_.size(), previous_.back().lambda, ck);
+}
+
+void BranchTrace::first() {
+  std::vector<double> p2;
+  first_clock_.emplace();
+  const auto ahead = [this](const FlowHistory& s) {  // the second point's flow, as the continuation will step
+    if (!natural_ || !t_.flow_ahead || t_.max_points <= 1) return;
+    const double dir = t_.mach_end > t_.mach_start ? 1.0 : -1.0;
+    const double ds = std::clamp(o_.ds0, o_.ds_min, o_.ds_max);
+    natural_->ahead(stability::natural_lambda(o_, t_.mach_start, dir * ds * o_.scale[0]), s);
+  };
+  const FlowHistory s = first_point(model_, t_, sopts_, run_, start_, p2, ahead);
+  steady_target_ = s.steady_target;
+  if (!model_.hc.full_form) {  // the rest state on the flow (AeroelasticSystem::rest_state); the full form has its own
+    start_.w = s.wf;
+    start_.w.resize(md_.size(), 0.0);
+  }
+  p_[0] = p2[0];
+  p_[1] = p2[1];
+  if (t_.arclength) {
+    o_.scale[0] = t_.mach_scale > 0.0 ? t_.mach_scale : t_.mach_start;
+    o_.scale[1] = std::abs(start_.mu);
+    o_.scale[2] = std::abs(start_.omega);
+  }
+}
+
+void BranchTrace::set_hooks() {
+  const std::vector<double>& w0 = previous_.empty() ? start_.w : previous_.back().w;
+  const double m0 = previous_.empty() ? t_.mach_start : previous_.back().lambda;
+  o_.hopf = hopf_options(model_.hc, md_.at(m0), w0, md_.inner_params({p_[0], p_[1], m0}), k_);
+  if (t_.arclength) {
+    set_arclength_hooks(o_, model_, md_, t_, sopts_, steady_target_, k_);
+    return;
+  }
+  // Each point's w0 is as accurate as its steady solve: the continuation allows what it reached.
+  o_.hopf.equilibrium_tol = stability::HopfOptions{}.equilibrium_tol;
+  if (t_.newton_forcing > 0.0) {
+    o_.hopf.newton.forcing = stability::NewtonOptions::Forcing::Constant;
+    o_.hopf.newton.eta = t_.newton_forcing;
+  }
+  natural_->steady_target = steady_target_;
+  o_.natural_equilibrium = [this](const stability::NaturalStep& step,
+                                  const std::vector<stability::HopfBranchPoint>& branch, std::vector<double>& w,
+                                  std::string& why) { return natural_->solve(step, branch, w, why); };
+  o_.on_failure = [](double ds, const stability::HopfBranchPoint& from, double wall_s, const std::string& why) {
+    spdlog::warn("trace: the step {:.4g} from M {:.4f} failed after {:.1f} s ({}); halving the step", ds, from.lambda,
+                 wall_s, why);
+  };
+}
+
+bool BranchTrace::on_point(const stability::HopfBranchPoint& pt) {
+  std::vector<double> pp = p_;
+  pp[k_] = pt.mu;
+  pp[2] = pt.lambda;
+  const std::vector<double> in = md_.inner_params(pp);
+  nlohmann::json r = flutter_quantities(model_, pt.lambda, in[0], in[1], pt.omega);
+  // The natural steps' step is the change of Mach (smaller than ds where it landed on mach_end).
+  const double step = t_.arclength || rows_.empty() ? pt.ds : std::abs(pt.lambda - rows_.back()["mach"].get<double>());
+  r["newton_steps"] = pt.newton_steps;
+  r["linear_iterations"] = pt.linear_iterations;
+  r["step"] = step;
+  r["wall_s"] = pt.wall_s;
+  if (t_.arclength) r["fold"] = pt.fold;
+  rows_.push_back(r);
+  spdlog::info(
+      "trace point {}: M {:.4f}, FSI {:.5f}, frequency ratio {:.5f}, {}step {:.4g}{}, {} Newton / {} GMRES, "
+      "{:.1f} s",
+      rows_.size(), pt.lambda, r["fsi"].get<double>(), r["freq_ratio"].get<double>(), t_.arclength ? "arclength " : "",
+      step, pt.fold ? " (fold in Mach)" : "", pt.newton_steps, pt.linear_iterations, pt.wall_s);
+  if (first_clock_) trace_progress(t_, pt.lambda, rows_.size(), first_clock_->seconds());
+  last_.push_back(pt);
+  if (last_.size() > 2) last_.erase(last_.begin());
+  nlohmann::json head = {{"mach", pt.lambda}, {"points", last_.size()}, {"steady_target", steady_target_}};
+  if (t_.arclength) head["scale"] = {o_.scale[0], o_.scale[1], o_.scale[2]};
+  if (natural_) {
+    head["flow_start"] = natural_->flow_start.level;
+    head["warm_stalls"] = natural_->flow_start.warm_stalls;
+  }
+  checkpoint(run_, rows_, head, [&](std::ostream& os) {
+    for (const auto& q : last_) write_branch_point(os, q);
+  });
+  return true;
+}
+
+TraceStop BranchTrace::run() {
+  if (run_.resume)
+    resume();
+  else
+    first();
+  set_hooks();
+  const auto cb = [this](const stability::HopfBranchPoint& pt) { return on_point(pt); };
+  stability::HopfBranch br;
+  if (previous_.empty()) {
+    std::vector<double> pp = p_;
+    pp[k_] = start_.mu;
+    stability::HopfBranchPoint first = stability::branch_start(start_, t_.mach_start, o_.ds0);
+    first.newton_steps = start_.newton_steps;  // the row reports the first point's own solve
+    first.wall_s = first_clock_->seconds();    // the eigen start included
+    for (long it : start_.linear_iterations) first.linear_iterations += it;
+    start_ = {};  // its states are the branch's now
+    on_point(first);
+    if (t_.max_points <= 1) return {stability::BranchStop::max_points, "trace.max_points = 1 reached"};
+    br = stability::continue_hopf_branch(md_, pp, {first}, o_, cb);
+  } else {
+    last_ = previous_;
+    br = stability::continue_hopf_branch(md_, p_, previous_, o_, cb);
+  }
+  if (br.folds > 0) spdlog::info("trace: {} fold(s) in Mach followed", br.folds);
+  if (br.completed) return {};
+  return {br.stop, br.message};
+}
+
+}  // namespace
+
 }  // namespace detail
 
 TraceStop trace_boundary(const HopfModel& model, const TraceCase& t, const flow::SteadyOptions& sopts,
                          const TraceRun& run, nlohmann::json& rows) {
   AEROHOPF_CHECK(static_cast<bool>(run.start), "trace_boundary: no eigen start given");
   rows = nlohmann::json::array();
-  return t.arclength ? detail::trace_arclength(model, t, sopts, run, rows)
-                     : detail::trace_natural(model, t, sopts, run, rows);
+  return detail::BranchTrace(model, t, sopts, run, rows).run();
 }
 
 }  // namespace aerohopf::flutter

@@ -28,9 +28,14 @@ class HeldSolver final : public stability::ShiftedSolver {
 }  // namespace
 
 MachDynamics::MachDynamics(const HopfModel& model, std::function<double(double)> speed_of_mach,
-                           coupling::ShiftedSolveOptions options)
-    : model_(model), speed_of_mach_(std::move(speed_of_mach)), options_(options) {
-  n_ = entry(model.fopts.mach)->sys->size();
+                           coupling::ShiftedSolveOptions options, std::size_t kept)
+    : model_(model),
+      speed_of_mach_(std::move(speed_of_mach)),
+      options_(options),
+      kept_(std::max<std::size_t>(kept, 1)) {
+  const auto e = entry(model.fopts.mach);
+  n_ = e->sys->size();
+  n_flow_ = e->sys->n_flow();
 }
 
 std::string MachDynamics::param_name(std::size_t k) const {
@@ -45,13 +50,28 @@ std::shared_ptr<const MachDynamics::Entry> MachDynamics::entry(double mach) cons
     std::rotate(it, it + 1, cache_.end());
     return cache_.back();
   }
+  auto sys = model_.system(mach);
+  auto dyn = std::make_unique<coupling::AeroelasticDynamics>(*sys, options_);
+  insert(mach, std::move(sys), std::move(dyn));
+  return cache_.back();
+}
+
+void MachDynamics::insert(double mach, std::unique_ptr<coupling::AeroelasticSystem> sys,
+                          std::unique_ptr<coupling::AeroelasticDynamics> dyn) const {
   auto e = std::make_shared<Entry>();
   e->mach = mach;
-  e->sys = model_.system(mach);
-  e->dyn = std::make_unique<coupling::AeroelasticDynamics>(*e->sys, options_);
-  if (cache_.size() >= kKept) cache_.erase(cache_.begin());
+  e->sys = std::move(sys);
+  e->dyn = std::move(dyn);
+  if (cache_.size() >= kept_) cache_.erase(cache_.begin());
   cache_.push_back(std::move(e));
-  return cache_.back();
+}
+
+void MachDynamics::adopt(double mach, std::unique_ptr<coupling::AeroelasticSystem> sys,
+                         std::unique_ptr<coupling::AeroelasticDynamics> dyn) {
+  AEROHOPF_CHECK(sys && dyn && sys->size() == n_, "MachDynamics::adopt: no system, or not of {} unknowns", n_);
+  cache_.erase(std::remove_if(cache_.begin(), cache_.end(), [&](const auto& e) { return e->mach == mach; }),
+               cache_.end());
+  insert(mach, std::move(sys), std::move(dyn));
 }
 
 const coupling::AeroelasticDynamics& MachDynamics::at(double mach) const { return *entry(mach)->dyn; }

@@ -27,7 +27,7 @@ const TableSchema& trace_schema() {
             .range(1e-6, 1.0)
             .computed_default(fmt::format("{} (or `mach_step` if larger)", number_text(d.max_step))),
         integer("target_newton_steps", d.target_newton_steps,
-                "the step is multiplied by target / steps taken, within 0.5 to 1.5")
+                "the step is multiplied by target / steps taken, within 0.5 to 2")
             .range(1, 50),
         integer("max_points", d.max_points, "points at most").range(1, 100000),
         number("max_jump", d.max_jump,

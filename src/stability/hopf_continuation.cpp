@@ -28,60 +28,23 @@ Coords automatic_scales(const Point& pt, const ContinuationOptions& o) {
   return s;
 }
 
-int sign(double v) { return (v > 0.0) - (v < 0.0); }
+}  // namespace
 
-// The continuation loop and its state: the points so far, the scales, the lambda direction.
-class Tracer {
- public:
-  Tracer(const DynamicalSystem& sys, std::vector<double> p, const ContinuationOptions& o, const BranchCallback& cb,
-         std::vector<Point> previous)
-      : sys_(sys), p_(std::move(p)), o_(o), cb_(cb), s_(automatic_scales(previous.front(), o)) {
-    if (o_.method == ContinuationMethod::Sequenced) o_.hopf.form = HopfForm::Reduced;  // about each equilibrium
-    turn_limit_ = o_.max_turn_deg;
-    br_.points = std::move(previous);
-    const auto& pts = br_.points;
-    const double l0 = pts.front().lambda;
-    dir_ = o.direction != 0 ? o.direction : sign(o.lambda_end - l0);
-    for (std::size_t i = 1; i < pts.size(); ++i) {
-      if (const int d = sign(pts[i].lambda - pts[i - 1].lambda); d != 0) dir_ = d;
-    }
-  }
-  HopfBranch run();
+namespace detail {
 
- private:
-  Outcome attempt(double ds);
-  Outcome natural_step(double ds);
-  Outcome first_arclength_step(double ds);
-  Outcome arclength_step(double ds);
-  /// The corrector from pred with the constraint weight^T (x - x_pred) = 0.
-  Outcome corrector(const Point& pred, const std::vector<double>& q, Roles r, const Coords& weight);
-  Point tangent_predictor(const std::vector<double>& q, double dl);
-  Point last_point_at(const std::vector<double>& q, double dl) const;
-  Point settle(const Point& pred, const std::vector<std::pair<double, double>>& blend);
-  bool settles() const { return o_.predict_equilibrium && o_.method == ContinuationMethod::PseudoArclength; }
-  Point land(const Point& last, const Point& next, Roles roles);
-  bool crosses_end(const Point& last, const Point& next) const {
-    return last.lambda != o_.lambda_end && (next.lambda - o_.lambda_end) * (last.lambda - o_.lambda_end) <= 0.0;
+Tracer::Tracer(const DynamicalSystem& sys, std::vector<double> p, const ContinuationOptions& o,
+               const BranchCallback& cb, std::vector<Point> previous)
+    : sys_(sys), p_(std::move(p)), o_(o), cb_(cb), s_(automatic_scales(previous.front(), o)) {
+  if (o_.method == ContinuationMethod::Sequenced) o_.hopf.form = HopfForm::Reduced;  // about each equilibrium
+  turn_limit_ = o_.max_turn_deg;
+  br_.points = std::move(previous);
+  const auto& pts = br_.points;
+  const double l0 = pts.front().lambda;
+  dir_ = o.direction != 0 ? o.direction : sign(o.lambda_end - l0);
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    if (const int d = sign(pts[i].lambda - pts[i - 1].lambda); d != 0) dir_ = d;
   }
-  double clip_dlambda(double dl) const {  // so that a lambda step lands on lambda_end, not past it
-    const double to_end = o_.lambda_end - br_.points.back().lambda;
-    return sign(to_end) == sign(dl) && std::abs(dl) >= std::abs(to_end) ? to_end : dl;
-  }
-  Roles roles(bool swapped) const {
-    return swapped ? Roles{o_.k_lambda, o_.k_mu, true} : Roles{o_.k_mu, o_.k_lambda, false};
-  }
-  bool accept(Point pt, double ds, int cuts, double wall_s);
-
-  const DynamicalSystem& sys_;
-  std::vector<double> p_;
-  ContinuationOptions o_;
-  const BranchCallback& cb_;
-  Coords s_;
-  int dir_ = 1;
-  Roles step_roles_{0, 0, false};  // of the last successful arclength corrector
-  double turn_limit_ = 0.0;        // max_turn_deg, raised for the steps over a corner
-  HopfBranch br_;
-};
+}
 
 Outcome Tracer::corrector(const Point& pred, const std::vector<double>& q, Roles r, const Coords& weight) {
   if (o_.method == ContinuationMethod::Sequenced) return correct_sequenced(sys_, p_, o_, pred, q, r, weight);
@@ -136,42 +99,6 @@ Point Tracer::settle(const Point& pred, const std::vector<std::pair<double, doub
   } catch (const Error&) {
   }
   return pred;
-}
-
-// The paper's method: lambda += dlambda, solve_hopf from the previous point, extrapolated to the
-// new lambda (secant, or the tangent at the first step) so that the guess is no Hopf point of
-// A(w, p) itself (A - i omega I would be singular there when A does not depend on lambda).
-Outcome Tracer::natural_step(double ds) {
-  const auto& pts = br_.points;
-  const Point& last = pts.back();
-  const std::vector<double> q = fresh_q(last);
-  const double dl = clip_dlambda(dir_ * ds * s_[0]);
-  Point g = last;
-  normalise(q, g);
-  try {
-    if (pts.size() >= 2) {
-      const Point& prev = pts[pts.size() - 2];
-      g = lerp(prev, last, (last.lambda + dl - prev.lambda) / (last.lambda - prev.lambda), q);
-    } else {
-      g = tangent_predictor(q, dl);
-    }
-  } catch (const Error&) {  // keep the previous point as the guess
-  }
-  std::vector<double> p = p_;
-  p[o_.k_lambda] = last.lambda + dl;
-  HopfOptions h = o_.hopf;
-  h.k_mu = o_.k_mu;
-  const HopfResult r = solve_hopf(sys_, p, HopfGuess{g.w, g.P1, g.P2, q, g.mu, g.omega}, h);
-  Outcome out{r.converged, {}, r.message};
-  out.pt.lambda = p[o_.k_lambda];
-  out.pt.mu = r.mu;
-  out.pt.omega = r.omega;
-  out.pt.w = r.w;
-  out.pt.P1 = r.P1;
-  out.pt.P2 = r.P2;
-  out.pt.newton_steps = r.newton_steps;
-  for (long n : r.linear_iterations) out.pt.linear_iterations += n;
-  return out;
 }
 
 // From a single point: the tangent predictor and the natural constraint lambda = lambda0 + dl
@@ -268,14 +195,18 @@ bool Tracer::accept(Point pt, double ds, int cuts, double wall_s) {
   }
   br_.completed = crosses_end(last, pt);
   if (br_.completed && o_.method != ContinuationMethod::Natural) pt = land(last, pt, step_roles_);
-  const double steps = static_cast<double>(std::max(pt.newton_steps, 1L));
   pt.ds = ds;
-  pt.ds_next = std::clamp(ds * std::clamp(o_.target_newton_steps / steps, 0.5, 2.0), o_.ds_min, o_.ds_max);
+  pt.ds_next = next_ds(o_, ds, pt.newton_steps);
   pt.cuts = cuts;
   pt.wall_s = wall_s;
   br_.folds += pt.fold ? 1 : 0;
   br_.points.push_back(std::move(pt));
-  if (cb_ && !cb_(br_.points.back())) {
+  const bool go_on = !cb_ || cb_(br_.points.back());
+  if (!o_.keep_states && br_.points.size() > 2) {
+    Point& old = br_.points[br_.points.size() - 3];
+    for (auto* v : {&old.w, &old.P1, &old.P2}) std::vector<double>().swap(*v);
+  }
+  if (!go_on) {
     if (!br_.completed) {
       br_.stop = BranchStop::callback;
       br_.message = fmt::format("stopped by on_point after {} points", br_.points.size());
@@ -344,6 +275,10 @@ HopfBranch Tracer::run() {
   }
 }
 
+}  // namespace detail
+
+namespace {
+
 void check_input(const DynamicalSystem& sys, const std::vector<double>& p, const std::vector<Point>& prev,
                  const ContinuationOptions& o) {
   const std::size_t n = sys.size();
@@ -363,6 +298,7 @@ void check_input(const DynamicalSystem& sys, const std::vector<double>& p, const
   AEROHOPF_CHECK(o.max_turn_deg > 0.0 && o.max_turn_deg < 90.0, "Hopf continuation: max_turn_deg = {} not in (0, 90)",
                  o.max_turn_deg);
   AEROHOPF_CHECK(std::isfinite(o.lambda_end), "Hopf continuation: lambda_end is not finite");
+  AEROHOPF_CHECK(o.max_jump >= 0.0, "Hopf continuation: max_jump = {} must be >= 0", o.max_jump);
   AEROHOPF_CHECK(!prev.empty(), "Hopf continuation: no previous point to continue from");
   AEROHOPF_CHECK(o.direction != 0 || o.lambda_end != prev.front().lambda,
                  "Hopf continuation: lambda_end = {} is the start lambda; set direction = +1 or -1", o.lambda_end);
@@ -391,6 +327,11 @@ HopfBranch trace_hopf_branch(const DynamicalSystem& sys, std::vector<double> p, 
                  p.size());
   HopfBranchPoint pt = branch_start(start, p[o.k_lambda], o.ds0);
   return continue_hopf_branch(sys, std::move(p), {std::move(pt)}, o, on_point);
+}
+
+double next_ds(const ContinuationOptions& o, double ds, long newton_steps) {
+  const double steps = static_cast<double>(std::max(newton_steps, 1L));
+  return std::clamp(ds * std::clamp(o.target_newton_steps / steps, 0.5, 2.0), o.ds_min, o.ds_max);
 }
 
 HopfBranchPoint branch_start(const HopfResult& start, double lambda, double ds0) {

@@ -9,7 +9,8 @@
 // The sequenced corrector solves the equilibrium first at each step, then takes a Newton step on
 // the reduced extended system about it with the parameter columns' total derivatives.
 // hopf_extended.cpp: the branch-point algebra, the extended system and its Newton corrector;
-// hopf_sequenced.cpp: the sequenced corrector; hopf_continuation.cpp: the continuation loop.
+// hopf_sequenced.cpp: the sequenced corrector; hopf_continuation.cpp and hopf_natural.cpp: the
+// continuation loop (Tracer).
 #include <algorithm>
 #include <array>
 #include <cstddef>
@@ -165,5 +166,58 @@ Outcome correct(const DynamicalSystem& sys, const std::vector<double>& p, const 
 /// never throws for a failed solve.
 Outcome correct_sequenced(const DynamicalSystem& sys, const std::vector<double>& p0, const ContinuationOptions& o,
                           Point pt, const std::vector<double>& q, Roles r, const Coords& weight);
+
+inline int sign(double v) { return (v > 0.0) - (v < 0.0); }
+
+/// The continuation loop and its state: the points so far, the scales, the lambda direction.
+/// hopf_continuation.cpp: the loop, the arclength steps and the landing; hopf_natural.cpp: the
+/// natural steps.
+class Tracer {
+ public:
+  Tracer(const DynamicalSystem& sys, std::vector<double> p, const ContinuationOptions& o, const BranchCallback& cb,
+         std::vector<Point> previous);
+  HopfBranch run();
+
+ private:
+  Outcome attempt(double ds);
+  Outcome natural_step(double ds);
+  /// The natural step's guess at lambda: the secant through the last two points, else the
+  /// tangent at the last one (the last point itself with a natural_equilibrium hook).
+  Point natural_guess(const std::vector<double>& q, double lambda);
+  /// The natural step's prediction of the step after it (NaturalStep::lambda_next).
+  double natural_next(double lambda, double ds) const;
+  /// Why the natural step's converged point pt jumped from the guess g; "" if it did not.
+  std::string natural_jump(const Point& pt, const Point& g) const;
+  Outcome first_arclength_step(double ds);
+  Outcome arclength_step(double ds);
+  /// The corrector from pred with the constraint weight^T (x - x_pred) = 0.
+  Outcome corrector(const Point& pred, const std::vector<double>& q, Roles r, const Coords& weight);
+  Point tangent_predictor(const std::vector<double>& q, double dl);
+  Point last_point_at(const std::vector<double>& q, double dl) const;
+  Point settle(const Point& pred, const std::vector<std::pair<double, double>>& blend);
+  bool settles() const { return o_.predict_equilibrium && o_.method == ContinuationMethod::PseudoArclength; }
+  Point land(const Point& last, const Point& next, Roles roles);
+  bool crosses_end(const Point& last, const Point& next) const {
+    return last.lambda != o_.lambda_end && (next.lambda - o_.lambda_end) * (last.lambda - o_.lambda_end) <= 0.0;
+  }
+  double clip_dlambda(double dl) const {  // so that a lambda step lands on lambda_end, not past it
+    const double to_end = o_.lambda_end - br_.points.back().lambda;
+    return sign(to_end) == sign(dl) && std::abs(dl) >= std::abs(to_end) ? to_end : dl;
+  }
+  Roles roles(bool swapped) const {
+    return swapped ? Roles{o_.k_lambda, o_.k_mu, true} : Roles{o_.k_mu, o_.k_lambda, false};
+  }
+  bool accept(Point pt, double ds, int cuts, double wall_s);
+
+  const DynamicalSystem& sys_;
+  std::vector<double> p_;
+  ContinuationOptions o_;
+  const BranchCallback& cb_;
+  Coords s_;
+  int dir_ = 1;
+  Roles step_roles_{0, 0, false};  // of the last successful arclength corrector
+  double turn_limit_ = 0.0;        // max_turn_deg, raised for the steps over a corner
+  HopfBranch br_;
+};
 
 }  // namespace aerohopf::stability::detail

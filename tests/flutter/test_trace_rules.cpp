@@ -1,4 +1,4 @@
-// The trace's rules between points (aerohopf/flutter/trace_rules.hpp): the jump test on cases whose
+// The trace's rules between points: the continuation's jump test (stability::is_jump) on cases whose
 // answer follows from the rule's statement and on the AGARD coarse boundary's own numbers, and
 // the order in which a later point's steady flow starts, on sequences of stalled and converged
 // starts whose levels follow from the rule's statement.
@@ -7,9 +7,10 @@
 #include <cmath>
 
 #include "aerohopf/flutter/trace_rules.hpp"
+#include "aerohopf/stability/hopf_continuation.hpp"
 
 using aerohopf::flutter::detail::FlowStart;
-using aerohopf::flutter::detail::is_jump;
+using aerohopf::stability::is_jump;
 
 namespace {
 

@@ -7,7 +7,8 @@ aerohopf_test(test_stability_pseudo_transient unit test_pseudo_transient.cpp)
 aerohopf_test(test_stability_typical_section verification test_typical_section.cpp)
 aerohopf_test(test_stability_hopf_bracket verification test_hopf_bracket.cpp)
 aerohopf_test(test_stability_hopf_continuation verification test_hopf_continuation.cpp
-              test_hopf_continuation_fold.cpp)
+              test_hopf_continuation_fold.cpp
+              test_hopf_continuation_natural.cpp)
 aerohopf_test(test_stability_hopf_full_cfd verification test_hopf_full_cfd.cpp)
 
 # The user-facing example, built against an installed aerohopf (as tests/install does).

@@ -1,8 +1,9 @@
 #pragma once
 // The flutter boundary against Mach number (`aerohopf trace`). The first point is found as a
-// flutter point is (steady flow, eigen start, Hopf solve); the later ones by natural-parameter
-// steps in Mach (the paper's method) or by the stability layer's pseudo-arclength continuation
-// in (M, Hopf parameter), with the fully coupled or the sequenced corrector. After every point
+// flutter point is (steady flow, eigen start, Hopf solve); the later ones by the stability layer's
+// continuation (stability::continue_hopf_branch) in (M, Hopf parameter): natural steps in Mach
+// (the paper's method: the steady flow at each Mach number, then the reduced Hopf system on it),
+// or pseudo-arclength with the fully coupled or the sequenced corrector. After every point
 // the trace writes boundary.csv and a checkpoint (checkpoint/trace.json with the rows,
 // checkpoint/state_N.bin with the state) that a resumed trace continues from, giving the same
 // rows as an uninterrupted one.

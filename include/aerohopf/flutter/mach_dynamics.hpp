@@ -20,10 +20,12 @@ class MachDynamics final : public stability::DynamicalSystem {
  public:
   /// speed_of_mach: U(M) / U_ref, or empty when r is the free parameter p[1] (pitch-plunge
   /// speed sweeps, or a constant speed).
+  /// kept: how many Mach numbers' systems the cache keeps (the most recently used).
   MachDynamics(const HopfModel& model, std::function<double(double)> speed_of_mach,
-               coupling::ShiftedSolveOptions options = {});
+               coupling::ShiftedSolveOptions options = {}, std::size_t kept = 6);
 
   std::size_t size() const override { return n_; }
+  std::size_t n_flow() const { return n_flow_; }  ///< the flow's unknowns, first in the state
   std::size_t n_params() const override { return 3; }
   std::string param_name(std::size_t k) const override;
   void rhs(const double* w, const std::vector<double>& p, double* f) const override;
@@ -41,6 +43,10 @@ class MachDynamics final : public stability::DynamicalSystem {
 
   /// The aeroelastic dynamics at Mach M (built on first use).
   const coupling::AeroelasticDynamics& at(double mach) const;
+  /// Puts the system at Mach M and its dynamics on it, built elsewhere (e.g. on another thread,
+  /// with their blocks prepared), in the cache in place of any there.
+  void adopt(double mach, std::unique_ptr<coupling::AeroelasticSystem> sys,
+             std::unique_ptr<coupling::AeroelasticDynamics> dyn);
   /// {mu, r} of the aeroelastic system at p.
   std::vector<double> inner_params(const std::vector<double>& p) const;
 
@@ -52,11 +58,15 @@ class MachDynamics final : public stability::DynamicalSystem {
   };
   /// The entry at Mach M; shared, so a shifted solver built from it outlives its eviction.
   std::shared_ptr<const Entry> entry(double mach) const;
-  static constexpr std::size_t kKept = 6;  // M, M +- h (dR/dM), M +- h' (mixed derivatives)
+  /// Adds the entry at Mach M last (most recently used), the least recently used one evicted.
+  void insert(double mach, std::unique_ptr<coupling::AeroelasticSystem> sys,
+              std::unique_ptr<coupling::AeroelasticDynamics> dyn) const;
   const HopfModel& model_;
   std::function<double(double)> speed_of_mach_;
   coupling::ShiftedSolveOptions options_;
-  std::size_t n_ = 0;
+  /// Arclength correctors use M, M +- h (dR/dM) and M +- h' (mixed derivatives): 6.
+  std::size_t kept_;
+  std::size_t n_ = 0, n_flow_ = 0;
   mutable std::vector<std::shared_ptr<const Entry>> cache_;  // most recently used last
 };
 

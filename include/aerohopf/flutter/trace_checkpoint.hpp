@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "aerohopf/core/case_file.hpp"
-#include "aerohopf/flutter/trace_rules.hpp"
 #include "aerohopf/grid/multiblock.hpp"
 #include "aerohopf/stability/hopf_continuation.hpp"
 
@@ -34,23 +33,7 @@ nlohmann::json read_checkpoint_head(const std::string& path, const nlohmann::jso
 /// Reads `n` doubles from a state file, each finite; throws naming `path` and `what`.
 void read_finite(std::istream& in, double* v, std::size_t n, const std::string& path, const char* what);
 
-/// What a point hands to the next: its flow, mode and parameters, and the step to try next.
-struct TraceState {
-  double mach = 0.0, value = 0.0, omega = 0.0, step = 0.0;
-  double steady_target = 0.0;    ///< the first point's final steady residual: the warm solves' target
-  detail::FlowStart flow_start;  ///< where the next steady flow starts (trace_rules.hpp)
-  std::vector<double> wf, P1, P2, q;
-  // The point before (for the secant predictor; prev_mach = 0 before the second point).
-  double prev_mach = 0.0, prev_value = 0.0, prev_omega = 0.0;
-  std::vector<double> prev_P1, prev_P2;
-  std::vector<double> prev_wf;  ///< the point before's flow (empty before the third point, or from an older checkpoint)
-};
-
-/// The natural trace's state file (state_N.bin) and the check of every value read back.
-void write_state(std::ostream& o, const TraceState& s);
-TraceState read_state(const std::string& path, std::size_t n_flow, std::size_t n);
-
-/// A branch point of the arclength trace to and from its state file.
+/// A branch point of the trace to and from its state file.
 void write_branch_point(std::ostream& o, const stability::HopfBranchPoint& pt);
 stability::HopfBranchPoint read_branch_point(std::istream& in, std::size_t n, const std::string& path);
 

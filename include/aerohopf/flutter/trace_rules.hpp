@@ -1,18 +1,9 @@
 #pragma once
-// The rules a natural-parameter trace applies between points, apart so that tests can check them
-// without a flow solve.
+// Where a natural-parameter trace starts each steady flow, apart so that tests can check the rule
+// without a flow solve. (Its jump rule is the continuation's: stability::is_jump.)
 #include <algorithm>
-#include <cmath>
 
 namespace aerohopf::flutter::detail {
-
-/// A traced point is a jump to another branch (or past a fold in Mach) if it departs by more
-/// than max_jump, relative, from both the last point's value and the secant prediction. The
-/// secant alone overshoots at a sharp minimum (AGARD's dip at M 0.98); the last point alone
-/// rejects a steep but smooth rise (AGARD beyond M 1).
-inline bool is_jump(double x, double last, double predicted, double max_jump) {
-  return std::abs(x - last) > max_jump * std::abs(last) && std::abs(x - predicted) > max_jump * std::abs(predicted);
-}
 
 /// Where a later point's steady flow starts: 0, the secant through the last two flows; 1, the
 /// last flow; 2, the free stream. It only moves down: to 1 once a secant start stalls (AGARD

@@ -55,6 +55,23 @@ struct HopfBranchPoint {
   double wall_s = 0.0;   ///< wall time spent on this point, failed attempts included
 };
 
+/// A Natural step about to be solved, for ContinuationOptions::natural_equilibrium.
+struct NaturalStep {
+  double lambda = 0.0;    ///< where the step goes
+  std::vector<double> p;  ///< the parameters there (p[k_mu]: the predictor's)
+  /// Where the step after this one will most likely go: the step as adapted after a point that
+  /// takes as many Newton steps as the last one did (natural_lambda), or 0 when this step
+  /// reaches lambda_end. E.g. to start the next equilibrium while this point's Hopf solve runs.
+  double lambda_next = 0.0;
+};
+
+/// Natural: solves the equilibrium at step.p before the reduced Hopf solve, from the guess in w
+/// (the secant through the last two points' equilibria, or the last one's), overwritten; false
+/// with the reason in why when it fails (the step is then halved). branch: the points so far,
+/// the step starting from the last.
+using NaturalEquilibrium = std::function<bool(const NaturalStep& step, const std::vector<HopfBranchPoint>& branch,
+                                              std::vector<double>& w, std::string& why)>;
+
 struct ContinuationOptions {
   ContinuationMethod method = ContinuationMethod::PseudoArclength;
   std::size_t k_mu = 0;      ///< the parameter solved for at each point (hopf.k_mu is ignored)
@@ -70,7 +87,7 @@ struct ContinuationOptions {
   /// point, floored at 0.1 max(|lambda0|, |mu0|, |omega0|), unless given in `scale` (> 0).
   double ds0 = 0.05, ds_min = 1e-6, ds_max = 0.5;
   double scale[3] = {0.0, 0.0, 0.0};  ///< s_lambda, s_mu, s_omega; 0 = automatic
-  int target_newton_steps = 4;        ///< ds *= clamp(target / steps, 0.5, 2) after each converged point
+  int target_newton_steps = 4;        ///< ds *= clamp(target / steps, 0.5, 2) after each converged point (next_ds)
   int max_points = 100;               ///< branch length cap, the start (and previous) points included
   /// Pseudo-arclength: a corrector whose secant turns by more than this from the predictor
   /// direction (in the scaled (lambda, mu, omega)) jumped, e.g. to another branch; it is rejected.
@@ -86,6 +103,18 @@ struct ContinuationOptions {
   /// guess (AGARD coarse at 1 deg, the flow's change from M 0.60 to 0.62: the first step's GMRES
   /// took the residual from 0.292 to 0.290 in 150 iterations); a steady solver's pseudo-time can.
   PredictorEquilibrium predict_equilibrium;
+  /// Natural: the equilibrium at each step's parameters, solved before the reduced Hopf solve,
+  /// which then starts from the last point itself (no tangent) and allows w0 the residual the
+  /// hook left (twice its max norm, if above hopf.equilibrium_tol). Empty: hopf.form as given.
+  NaturalEquilibrium natural_equilibrium;
+  /// Natural: a converged point whose mu or omega departs by more than this, relative, from both
+  /// the last point's and the predictor's value jumped (to another branch, or past a fold in
+  /// lambda); it is rejected and the step halved. The secant alone overshoots at a sharp minimum,
+  /// the last point alone rejects a steep but smooth rise. 0: no check.
+  double max_jump = 0.0;
+  /// false: only the last two points (the secant) keep their w, P1 and P2 once on_point has
+  /// seen them; the older ones' are released (a CFD branch's states are large).
+  bool keep_states = true;
   /// Called after every failed corrector (progress output on long traces), the tries to step over
   /// a corner included, so it can be called more often than HopfBranch::step_cuts counts: the step
   /// tried, the point it started from, the seconds the corrector took, and why it failed.
@@ -126,6 +155,18 @@ struct HopfBranch {
 
 /// Called after every new converged point (progress, checkpoints); returning false stops the trace.
 using BranchCallback = std::function<bool(const HopfBranchPoint&)>;
+
+/// The step after a point reached with step ds in newton_steps Newton steps:
+/// ds clamp(target_newton_steps / newton_steps, 0.5, 2), within [ds_min, ds_max].
+double next_ds(const ContinuationOptions& o, double ds, long newton_steps);
+
+/// Where a Natural step of dlambda from lambda goes: lambda + dlambda, or lambda_end exactly when
+/// that reaches or passes it (to within 1e-9 of the step).
+double natural_lambda(const ContinuationOptions& o, double lambda, double dlambda);
+
+/// Whether x jumped (ContinuationOptions::max_jump): it departs by more than max_jump, relative,
+/// from both last and predicted.
+bool is_jump(double x, double last, double predicted, double max_jump);
 
 /// Traces the Hopf branch from a converged Hopf point `start` at p (mu = start.mu, lambda =
 /// p[k_lambda]); p supplies the other parameters. Never throws for a failed step: ds is halved
