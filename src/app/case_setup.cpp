@@ -40,12 +40,7 @@ std::string output_dir(const CaseArgs& args) {
 }
 
 const TableSchema& case_schema() {
-  static const TableSchema t = [] {
-    TableSchema s;
-    s.name = "case";
-    s.keys = {text("title", "", "a title for the case; not used in the computation")};
-    return s;
-  }();
+  static const TableSchema t{"case", "", {text("title", "", "a title for the case; not used in the computation")}};
   return t;
 }
 

@@ -124,6 +124,12 @@ KeySpec numbers(std::string name, std::vector<double> def, std::string help) {
 
 KeySpec path(std::string name, std::string help) { return make(std::move(name), KeyType::path, std::move(help)); }
 
+std::vector<KeySpec> concat(std::initializer_list<std::vector<KeySpec>> lists) {
+  std::vector<KeySpec> keys;
+  for (const auto& l : lists) keys.insert(keys.end(), l.begin(), l.end());
+  return keys;
+}
+
 const KeySpec& TableSchema::key(std::string_view key_name, std::string_view group) const {
   for (const auto& k : keys)
     if (k.name == key_name && k.group == group) return k;

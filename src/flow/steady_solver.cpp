@@ -13,70 +13,77 @@ namespace aerohopf::flow {
 
 // Kept whole: the [steady] keys as one list, in the order docs/case_file.md shows them.
 const TableSchema& steady_schema() {
-  static const TableSchema t = [] {
-    const SteadyOptions d;
-    TableSchema s;
-    s.name = "steady";
-    s.doc =
-        "The steady solver (see [solvers.md](solvers.md#steady-flow)). Its multigrid keys are described in\n"
-        "[performance.md](performance.md).";
-    s.keys = {
-        number("drop_orders", d.drop_orders, "converged when the rms residual has fallen by this many orders")
-            .range(0.1, 16.0),
-        integer("max_steps", d.max_steps, "pseudo-time steps at most").range(1, 100000),
-        number("cfl_start", d.cfl_start, "first CFL number").range(1e-3, 1e6),
-        number("cfl_max", d.cfl_max, "largest CFL number").range(1.0, 1e20),
-        number("cfl_exponent", d.cfl_exponent, "CFL *= clamp(1.5 (r_old / r_new)^exponent, 0.5, 10) after each step")
-            .range(0.0, 3.0),
-        integer("startup_order", d.startup_order, "order of the residual during the start-up").range(1, 2),
-        number("startup_drop", d.startup_drop, "orders of drop before switching to the full scheme").range(0.0, 16.0),
-        choice("operator", "matrix_free", {"matrix_free", "exact", "first_order"},
-               "the Newton operator: exact central-difference products of the second-order residual; the "
-               "assembled exact second-order Jacobian; or the first-order Jacobian"),
-        preconditioner_key("preconditioner", d.multigrid,
-                           "the aggregation multigrid cycle around block D-ILU of the first-order Jacobian, whose "
-                           "GMRES counts hardly grow with the grid; or block ILU alone; `auto`: the cycle on grids "
-                           "of 10,000 cells or more. With `operator = \"first_order\"` the steady solver uses block "
-                           "ILU"),
-    };
-    for (KeySpec& k : multigrid_keys(d.multigrid)) s.keys.push_back(std::move(k));
-    const std::vector<KeySpec> more = {
-        integer("preconditioner_fill", d.preconditioner_fill,
-                "with `ilu`: 0, block ILU(0) of the first-order Jacobian; k, ILU(k)")
-            .range(0, 3),
-        choice("preconditioner_precision", "single", {"single", "double"},
-               "the first-order Jacobian and its factors stored in float (half the memory, the same GMRES "
-               "iterations on AGARD coarse) or double; the multigrid cycle is always in float"),
-        integer("preconditioner_interval", d.preconditioner_interval,
-                "with `matrix_free` or `exact`: steps between assemblies of the first-order Jacobian. 1 assembles "
-                "it every step and factors it in its own storage; more keeps it (one more block matrix in memory) "
-                "for that many steps, refactored with each step's pseudo-time shift, and reassembled early after "
-                "an order switch, a CFL cut or a missed linear tolerance")
-            .range(1, 1000),
-        integer("jacobian_interval", d.jacobian_interval, "with `first_order` only: steps between Jacobian updates")
-            .range(1, 1000),
-        integer("krylov_dim", d.krylov_restart, "GMRES(m); its m + 1 Krylov vectors are the largest item in memory")
-            .range(2, 1000)
-            .was("krylov_restart"),
-        choice("krylov_basis", "auto", {"auto", "float", "double"},
-               "the Krylov basis in single precision (half its memory) on grids of 10,000 cells or more and in "
-               "double below; always float; always double"),
-        integer("krylov_max_iters", d.krylov_max_iters, "GMRES iterations per Newton step at most").range(1, 100000),
-        number("krylov_rtol", d.krylov_tol, "relative GMRES tolerance per step").range(1e-14, 0.99).was("krylov_tol"),
-        number("max_update", d.max_change, "largest relative density or pressure change per step")
-            .range(1e-3, 10.0)
-            .was("max_change"),
-        integer("max_retries", d.max_retries, "CFL cuts (x 0.1) after a failed step before the solve gives up")
-            .range(0, 50),
-        integer("stall_steps", d.stall_steps,
-                "steps without a new residual minimum, counted from `stall_cfl`, before the solve stops as "
-                "stalled (the message gives its residual, best residual and target)")
-            .range(2, 100000),
-        number("stall_cfl", d.stall_cfl, "the CFL from which stalls count; 0: 1e4 `cfl_start`").range(0.0, 1e20),
-    };
-    for (const KeySpec& k : more) s.keys.push_back(k);
-    return s;
-  }();
+  const SteadyOptions d;
+  static const TableSchema t{
+      "steady",
+      "The steady solver (see [solvers.md](solvers.md#steady-flow)). Its multigrid keys are described in\n"
+      "[performance.md](performance.md).",
+      concat({
+          {
+              number("drop_orders", d.drop_orders, "converged when the rms residual has fallen by this many orders")
+                  .range(0.1, 16.0),
+              integer("max_steps", d.max_steps, "pseudo-time steps at most").range(1, 100000),
+              number("cfl_start", d.cfl_start, "first CFL number").range(1e-3, 1e6),
+              number("cfl_max", d.cfl_max, "largest CFL number").range(1.0, 1e20),
+              number("cfl_exponent", d.cfl_exponent,
+                     "CFL *= clamp(1.5 (r_old / r_new)^exponent, 0.5, 10) after each step")
+                  .range(0.0, 3.0),
+              integer("startup_order", d.startup_order, "order of the residual during the start-up").range(1, 2),
+              number("startup_drop", d.startup_drop, "orders of drop before switching to the full scheme")
+                  .range(0.0, 16.0),
+              choice("operator", "matrix_free", {"matrix_free", "exact", "first_order"},
+                     "the Newton operator: exact central-difference products of the second-order residual; the "
+                     "assembled exact second-order Jacobian; or the first-order Jacobian"),
+              preconditioner_key(
+                  "preconditioner", d.multigrid,
+                  "the aggregation multigrid cycle around block D-ILU of the first-order Jacobian, whose "
+                  "GMRES counts hardly grow with the grid; or block ILU alone; `auto`: the cycle on grids "
+                  "of 10,000 cells or more. With `operator = \"first_order\"` the steady solver uses block "
+                  "ILU"),
+          },
+          multigrid_keys(d.multigrid),
+          {
+              integer("preconditioner_fill", d.preconditioner_fill,
+                      "with `ilu`: 0, block ILU(0) of the first-order Jacobian; k, ILU(k)")
+                  .range(0, 3),
+              choice("preconditioner_precision", "single", {"single", "double"},
+                     "the first-order Jacobian and its factors stored in float (half the memory, the same GMRES "
+                     "iterations on AGARD coarse) or double; the multigrid cycle is always in float"),
+              integer(
+                  "preconditioner_interval", d.preconditioner_interval,
+                  "with `matrix_free` or `exact`: steps between assemblies of the first-order Jacobian. 1 assembles "
+                  "it every step and factors it in its own storage; more keeps it (one more block matrix in memory) "
+                  "for that many steps, refactored with each step's pseudo-time shift, and reassembled early after "
+                  "an order switch, a CFL cut or a missed linear tolerance")
+                  .range(1, 1000),
+              integer("jacobian_interval", d.jacobian_interval,
+                      "with `first_order` only: steps between Jacobian updates")
+                  .range(1, 1000),
+              integer("krylov_dim", d.krylov_restart,
+                      "GMRES(m); its m + 1 Krylov vectors are the largest item in memory")
+                  .range(2, 1000)
+                  .was("krylov_restart"),
+              choice("krylov_basis", "auto", {"auto", "float", "double"},
+                     "the Krylov basis in single precision (half its memory) on grids of 10,000 cells or more and in "
+                     "double below; always float; always double"),
+              integer("krylov_max_iters", d.krylov_max_iters, "GMRES iterations per Newton step at most")
+                  .range(1, 100000),
+              number("krylov_rtol", d.krylov_tol, "relative GMRES tolerance per step")
+                  .range(1e-14, 0.99)
+                  .was("krylov_tol"),
+              number("max_update", d.max_change, "largest relative density or pressure change per step")
+                  .range(1e-3, 10.0)
+                  .was("max_change"),
+              integer("max_retries", d.max_retries, "CFL cuts (x 0.1) after a failed step before the solve gives up")
+                  .range(0, 50),
+              integer("stall_steps", d.stall_steps,
+                      "steps without a new residual minimum, counted from `stall_cfl`, before the solve stops as "
+                      "stalled (the message gives its residual, best residual and target)")
+                  .range(2, 100000),
+              number("stall_cfl", d.stall_cfl, "the CFL from which stalls count; 0: 1e4 `cfl_start`").range(0.0, 1e20),
+          },
+      }),
+  };
   return t;
 }
 

@@ -5,60 +5,55 @@
 namespace aerohopf::flutter {
 
 const TableSchema& transient_schema() {
-  static const TableSchema t = [] {
-    const TransientCase d;
-    TableSchema s;
-    s.name = "transient";
-    s.doc =
-        "One time-marching run (`transient`, and each run of `verify`; see\n"
-        "[solvers.md](solvers.md#transients-and-verification)). Times are in the system's unit (flow time\n"
-        "L / U, as `hopf.json`'s `omega`).";
-    s.keys = {
-        choice("integrator", "cvode", {"cvode", "ida"},
-               "CVODE (BDF, Newton-GMRES on dw/dt = R(w)) or IDA (the moving-grid conservation form d(V w)/dt + "
-               "fluxes = 0)"),
-        number("periods", d.periods, "run length in reference periods, unless `t_end` > 0").range(0.1, 1e6),
-        number("t_end", d.t_end, "run length in time units; 0: use `periods`").range(0.0, 1e12),
-        number("omega", d.omega,
-               "reference frequency; 0: the Hopf omega (`verify`) or the kicked mode's uncoupled frequency "
-               "sqrt(K_mm / M_mm)")
-            .range(0.0, 1e6),
-        integer("steps_per_period", d.steps_per_period, "the step is capped at period / this; 0: no cap")
-            .range(0, 1000000),
-        number("rtol", d.rtol, "the integrator's relative tolerance").range(1e-14, 0.1),
-        number("atol", d.atol, "the integrator's absolute tolerance").range(1e-30, 1.0),
-        integer("max_steps", d.max_steps, "steps at most").range(1, 2000000000),
-        choice("preconditioner", "approximate", {"approximate", "exact"},
-               "Jacobian level of the Newton iterations' preconditioner"),
-        integer("krylov_dim", d.krylov_dim, "GMRES dimension").range(2, 500),
-        integer("perturb_mode", d.perturb_mode, "the structural mode kicked (1-based)").range(1, 100000),
-        number("perturb_velocity", d.perturb_velocity, "the kick in the mode's velocity (not both 0)").range(-1.0, 1.0),
-        number("perturb_displacement", d.perturb_displacement, "the kick in the mode's displacement").range(-1.0, 1.0),
-        integer("response_mode", d.response_mode, "the coordinate analysed; 0: `perturb_mode`").range(0, 100000),
-        number("skip_periods", d.skip_periods, "start-up left out of the damping estimates").range(0.0, 1e6),
-        number("max_growth", d.max_growth,
-               "stop as diverging when the analysed coordinate exceeds this times its largest value in the first "
-               "period")
-            .range(1.0, 1e300),
-        integer("snapshot_every", d.snapshot_every, "a VTK snapshot every this many steps; 0: none")
-            .range(0, 2000000000),
-    };
-    return s;
-  }();
+  const TransientCase d;
+  static const TableSchema t{
+      "transient",
+      "One time-marching run (`transient`, and each run of `verify`; see\n"
+      "[solvers.md](solvers.md#transients-and-verification)). Times are in the system's unit (flow time\n"
+      "L / U, as `hopf.json`'s `omega`).",
+      {
+          choice("integrator", "cvode", {"cvode", "ida"},
+                 "CVODE (BDF, Newton-GMRES on dw/dt = R(w)) or IDA (the moving-grid conservation form d(V w)/dt + "
+                 "fluxes = 0)"),
+          number("periods", d.periods, "run length in reference periods, unless `t_end` > 0").range(0.1, 1e6),
+          number("t_end", d.t_end, "run length in time units; 0: use `periods`").range(0.0, 1e12),
+          number("omega", d.omega,
+                 "reference frequency; 0: the Hopf omega (`verify`) or the kicked mode's uncoupled frequency "
+                 "sqrt(K_mm / M_mm)")
+              .range(0.0, 1e6),
+          integer("steps_per_period", d.steps_per_period, "the step is capped at period / this; 0: no cap")
+              .range(0, 1000000),
+          number("rtol", d.rtol, "the integrator's relative tolerance").range(1e-14, 0.1),
+          number("atol", d.atol, "the integrator's absolute tolerance").range(1e-30, 1.0),
+          integer("max_steps", d.max_steps, "steps at most").range(1, 2000000000),
+          choice("preconditioner", "approximate", {"approximate", "exact"},
+                 "Jacobian level of the Newton iterations' preconditioner"),
+          integer("krylov_dim", d.krylov_dim, "GMRES dimension").range(2, 500),
+          integer("perturb_mode", d.perturb_mode, "the structural mode kicked (1-based)").range(1, 100000),
+          number("perturb_velocity", d.perturb_velocity, "the kick in the mode's velocity (not both 0)")
+              .range(-1.0, 1.0),
+          number("perturb_displacement", d.perturb_displacement, "the kick in the mode's displacement")
+              .range(-1.0, 1.0),
+          integer("response_mode", d.response_mode, "the coordinate analysed; 0: `perturb_mode`").range(0, 100000),
+          number("skip_periods", d.skip_periods, "start-up left out of the damping estimates").range(0.0, 1e6),
+          number("max_growth", d.max_growth,
+                 "stop as diverging when the analysed coordinate exceeds this times its largest value in the first "
+                 "period")
+              .range(1.0, 1e300),
+          integer("snapshot_every", d.snapshot_every, "a VTK snapshot every this many steps; 0: none")
+              .range(0, 2000000000),
+      }};
   return t;
 }
 
 const TableSchema& verify_schema() {
-  static const TableSchema t = [] {
-    TableSchema s;
-    s.name = "verify";
-    s.doc = "The transients of `verify` (see [solvers.md](solvers.md#transients-and-verification)).";
-    s.keys = {numbers("factors", {0.95, 1.05},
-                      "the multiples of the critical parameter the transients run at: positive and increasing, at "
-                      "least two")
-                  .range(1e-6, 1e6)};
-    return s;
-  }();
+  static const TableSchema t{
+      "verify",
+      "The transients of `verify` (see [solvers.md](solvers.md#transients-and-verification)).",
+      {numbers("factors", {0.95, 1.05},
+               "the multiples of the critical parameter the transients run at: positive and increasing, at "
+               "least two")
+           .range(1e-6, 1e6)}};
   return t;
 }
 

@@ -45,20 +45,19 @@ constexpr const char* kSectionsNotes =
     "NACA 64A010, 0.009 % c for NACA 65A004).";
 
 /// The O-grid keys of a generator; `by_preset`: their defaults come from the AGARD preset.
-void add_o_keys(std::vector<KeySpec>& keys, const OGridParams& d, const std::string& group, bool by_preset) {
+std::vector<KeySpec> o_keys(const OGridParams& d, const std::string& group, bool by_preset) {
   const auto preset = [&](KeySpec k) { return by_preset ? k.computed_default("by preset") : k; };
-  keys.push_back(
-      preset(integer("n_around", d.n_around, "O-grid points around the section (odd)").range(9, 100001)).only(group));
-  keys.push_back(
-      preset(integer("n_normal", d.n_normal, "points from the wall to the far field").range(3, 100001)).only(group));
-  keys.push_back(number("far_field", d.far_radius, "far-field radius about mid-chord (10 or more for results)")
-                     .range(2.0, 1e4)
-                     .in("L")
-                     .only(group));
-  keys.push_back(
+  return {
+      preset(integer("n_around", d.n_around, "O-grid points around the section (odd)").range(9, 100001)).only(group),
+      preset(integer("n_normal", d.n_normal, "points from the wall to the far field").range(3, 100001)).only(group),
+      number("far_field", d.far_radius, "far-field radius about mid-chord (10 or more for results)")
+          .range(2.0, 1e4)
+          .in("L")
+          .only(group),
       preset(
           number("first_spacing", d.first_spacing, "first wall-normal spacing at mid-chord").range(1e-7, 0.5).in("L"))
-          .only(group));
+          .only(group),
+  };
 }
 
 void read_o_params(const Section& s, OGridParams& o, bool by_preset) {
@@ -73,74 +72,75 @@ void read_o_params(const Section& s, OGridParams& o, bool by_preset) {
 
 // Kept whole: the [grid] keys as one list, in the order docs/case_file.md shows them.
 const TableSchema& grid_schema() {
-  static const TableSchema t = [] {
-    const AgardWingParams w;
-    const AerofoilSlabParams a;
-    TableSchema s;
-    s.name = "grid";
-    s.doc = kGridDoc;
-    s.keys = {choice("type", "agard445", {"agard445", "aerofoil", "plot3d"},
-                     "which generator builds the grid, or a user's Plot3D grid")};
-    const std::string g1 = "agard445";
-    s.keys.push_back(
-        choice("preset", "coarse", {"tiny", "coarse", "medium", "fine"}, "the grid size (table above)").only(g1));
-    s.keys.push_back(number("root_chord_m", w.root_chord_m, "root chord (L)").range(1e-6, 1e6).in("m").only(g1));
-    s.keys.push_back(number("tip_chord_m", w.tip_chord_m, "tip chord").range(1e-6, 1e6).in("m").only(g1));
-    s.keys.push_back(number("semispan_m", w.semispan_m, "semispan").range(1e-6, 1e6).in("m").only(g1));
-    s.keys.push_back(number("quarter_chord_sweep_deg", w.quarter_chord_sweep_deg, "quarter-chord sweep")
-                         .range(-70.0, 70.0)
-                         .in("deg")
-                         .only(g1));
-    s.keys.push_back(text("section", w.section, "the section (see Sections below)").only(g1));
-    add_o_keys(s.keys, w.o, g1, true);
-    s.keys.push_back(integer("n_span_wing", w.n_span_wing, "span stations from the root to the tip, both included")
-                         .range(3, 100000)
-                         .computed_default("by preset")
-                         .only(g1));
-    s.keys.push_back(integer("n_span_beyond", w.n_span_beyond, "span stations beyond the tip")
-                         .range(2, 100000)
-                         .computed_default("by preset")
-                         .only(g1));
-    s.keys.push_back(number("span_far_field", w.span_far_field, "far-field distance beyond the tip")
-                         .range(10.0, 1e4)
-                         .in("L")
-                         .only(g1));
-    s.keys.push_back(
-        number("span_clustering", w.span_clustering, "0: uniform span stations; 1: sine clustering at the tip")
-            .range(0.0, 1.0)
-            .only(g1));
-    s.keys.push_back(number("tip_cap", w.tip_cap, "span fraction over which the thickness closes elliptically")
-                         .range(0.0, 0.49)
-                         .only(g1));
-    s.keys.push_back(boolean("split_blocks", w.split_blocks,
-                             "four blocks (wing and beyond the tip, times upper and lower) instead of one")
-                         .only(g1));
-    const std::string g2 = "aerofoil";
-    s.keys.push_back(text("section", a.section, "the section (see Sections below)").only(g2));
-    add_o_keys(s.keys, a.o, g2, false);
-    s.keys.push_back(integer("n_span", a.n_span, "cells across the slab").range(1, 10000).only(g2));
-    s.keys.push_back(number("span_width", a.span_width, "slab width").range(1e-6, 1e3).in("L").only(g2));
-    s.keys.push_back(
-        boolean("split_blocks", a.split_blocks, "split at the leading edge into an upper and a lower block").only(g2));
-    const std::string g3 = "plot3d";
-    s.keys.push_back(path("file",
-                          "the grid: Plot3D, whole, multiblock, 3D; ASCII, Fortran-unformatted or C binary, "
-                          "detected (required)")
-                         .only(g3));
-    s.keys.push_back(path("boundary_file",
-                          "boundary conditions and connections, format in "
-                          "[boundary_file.md](boundary_file.md) (required)")
-                         .only(g3));
-    s.keys.push_back(
-        number("reference_length_m", 1.0, "the length of one grid unit").range(1e-9, 1e9).in("m").only(g3));
-    s.groups = {{g1, "`type = \"agard445\"`: the AGARD 445.6 wing", kAgardDoc},
-                {g2, "`type = \"aerofoil\"`: an O-grid slab",
-                 "An O-grid around a section between two symmetry planes, chord 1, for two-dimensional cases in the\n"
-                 "three-dimensional code (the pitch-plunge section needs it)."},
-                {g3, "`type = \"plot3d\"`: a user's grid", ""}};
-    s.notes = kSectionsNotes;
-    return s;
-  }();
+  const AgardWingParams w;
+  const AerofoilSlabParams a;
+  const std::string g1 = "agard445", g2 = "aerofoil", g3 = "plot3d";
+  static const TableSchema t{
+      "grid",
+      kGridDoc,
+      concat({
+          {
+              choice("type", "agard445", {"agard445", "aerofoil", "plot3d"},
+                     "which generator builds the grid, or a user's Plot3D grid"),
+              choice("preset", "coarse", {"tiny", "coarse", "medium", "fine"}, "the grid size (table above)").only(g1),
+              number("root_chord_m", w.root_chord_m, "root chord (L)").range(1e-6, 1e6).in("m").only(g1),
+              number("tip_chord_m", w.tip_chord_m, "tip chord").range(1e-6, 1e6).in("m").only(g1),
+              number("semispan_m", w.semispan_m, "semispan").range(1e-6, 1e6).in("m").only(g1),
+              number("quarter_chord_sweep_deg", w.quarter_chord_sweep_deg, "quarter-chord sweep")
+                  .range(-70.0, 70.0)
+                  .in("deg")
+                  .only(g1),
+              text("section", w.section, "the section (see Sections below)").only(g1),
+          },
+          o_keys(w.o, g1, true),
+          {
+              integer("n_span_wing", w.n_span_wing, "span stations from the root to the tip, both included")
+                  .range(3, 100000)
+                  .computed_default("by preset")
+                  .only(g1),
+              integer("n_span_beyond", w.n_span_beyond, "span stations beyond the tip")
+                  .range(2, 100000)
+                  .computed_default("by preset")
+                  .only(g1),
+              number("span_far_field", w.span_far_field, "far-field distance beyond the tip")
+                  .range(10.0, 1e4)
+                  .in("L")
+                  .only(g1),
+              number("span_clustering", w.span_clustering, "0: uniform span stations; 1: sine clustering at the tip")
+                  .range(0.0, 1.0)
+                  .only(g1),
+              number("tip_cap", w.tip_cap, "span fraction over which the thickness closes elliptically")
+                  .range(0.0, 0.49)
+                  .only(g1),
+              boolean("split_blocks", w.split_blocks,
+                      "four blocks (wing and beyond the tip, times upper and lower) instead of one")
+                  .only(g1),
+              text("section", a.section, "the section (see Sections below)").only(g2),
+          },
+          o_keys(a.o, g2, false),
+          {
+              integer("n_span", a.n_span, "cells across the slab").range(1, 10000).only(g2),
+              number("span_width", a.span_width, "slab width").range(1e-6, 1e3).in("L").only(g2),
+              boolean("split_blocks", a.split_blocks, "split at the leading edge into an upper and a lower block")
+                  .only(g2),
+              path("file",
+                   "the grid: Plot3D, whole, multiblock, 3D; ASCII, Fortran-unformatted or C binary, "
+                   "detected (required)")
+                  .only(g3),
+              path("boundary_file",
+                   "boundary conditions and connections, format in "
+                   "[boundary_file.md](boundary_file.md) (required)")
+                  .only(g3),
+              number("reference_length_m", 1.0, "the length of one grid unit").range(1e-9, 1e9).in("m").only(g3),
+          },
+      }),
+      {{g1, "`type = \"agard445\"`: the AGARD 445.6 wing", kAgardDoc},
+       {g2, "`type = \"aerofoil\"`: an O-grid slab",
+        "An O-grid around a section between two symmetry planes, chord 1, for two-dimensional cases in the\n"
+        "three-dimensional code (the pitch-plunge section needs it)."},
+       {g3, "`type = \"plot3d\"`: a user's grid", ""}},
+      kSectionsNotes,
+  };
   return t;
 }
 

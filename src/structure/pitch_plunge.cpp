@@ -89,29 +89,25 @@ Eigen::Vector2d pitch_plunge_forces(const std::vector<Eigen::Vector3d>& points,
 }
 
 const TableSchema& pitch_plunge_schema() {
-  static const TableSchema t = [] {
-    const PitchPlungeParams d;
-    TableSchema s;
-    s.name = "pitch_plunge";
-    s.doc =
-        "Isogai's case A by default (NACA 64A010, see [method.md](method.md#reference-cases)). Lengths in\n"
-        "semichords b.";
-    s.keys = {
-        number("a", d.a, "elastic axis aft of mid-chord").range(-100.0, 100.0).in("b"),
-        number("x_alpha", d.x_alpha, "centre of mass aft of the elastic axis").range(-100.0, 100.0).in("b"),
-        number("r_alpha2", d.r_alpha2, "squared radius of gyration about the elastic axis (must exceed `x_alpha`^2)")
-            .range(1e-12, 1e4)
-            .in("b^2"),
-        number("omega_ratio", d.omega_ratio, "omega_h / omega_alpha").range(1e-6, 1e6),
-        number("mass_ratio", d.mass_ratio, "m / (pi rho_inf b^2)").range(1e-6, 1e9),
-        number("u_star", d.u_star, "U* = U / (b omega_alpha), the reference speed (U_ref)")
-            .range(1e-9, 1e9)
-            .computed_default("(required)"),
-        number("zeta_h", d.zeta_h, "structural damping ratio in plunge").range(0.0, 10.0),
-        number("zeta_alpha", d.zeta_alpha, "structural damping ratio in pitch").range(0.0, 10.0),
-    };
-    return s;
-  }();
+  const PitchPlungeParams d;
+  static const TableSchema t{
+      "pitch_plunge",
+      "Isogai's case A by default (NACA 64A010, see [method.md](method.md#reference-cases)). Lengths in\n"
+      "semichords b.",
+      {
+          number("a", d.a, "elastic axis aft of mid-chord").range(-100.0, 100.0).in("b"),
+          number("x_alpha", d.x_alpha, "centre of mass aft of the elastic axis").range(-100.0, 100.0).in("b"),
+          number("r_alpha2", d.r_alpha2, "squared radius of gyration about the elastic axis (must exceed `x_alpha`^2)")
+              .range(1e-12, 1e4)
+              .in("b^2"),
+          number("omega_ratio", d.omega_ratio, "omega_h / omega_alpha").range(1e-6, 1e6),
+          number("mass_ratio", d.mass_ratio, "m / (pi rho_inf b^2)").range(1e-6, 1e9),
+          number("u_star", d.u_star, "U* = U / (b omega_alpha), the reference speed (U_ref)")
+              .range(1e-9, 1e9)
+              .computed_default("(required)"),
+          number("zeta_h", d.zeta_h, "structural damping ratio in plunge").range(0.0, 10.0),
+          number("zeta_alpha", d.zeta_alpha, "structural damping ratio in pitch").range(0.0, 10.0),
+      }};
   return t;
 }
 

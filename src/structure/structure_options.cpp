@@ -8,56 +8,52 @@
 namespace aerohopf::structure {
 
 const TableSchema& structure_schema() {
-  static const TableSchema t = [] {
-    const StructureOptions d;
-    const PlateFeSpec& p = d.plate;
-    const OrthotropicMaterial& m = p.material;
-    TableSchema s;
-    s.name = "structure";
-    s.doc =
-        "Where the wing's modes come from. The defaults are the calibrated plate model of AGARD 445.6\n"
-        "([examples/agard445/structure_calibration.md](../examples/agard445/structure_calibration.md)).";
-    s.keys = {
-        choice("model", "plate_fe", {"plate_fe", "mode_file"},
-               "the plate finite-element model of the wing, or a mode file"),
-        path("mode_file", "with `mode_file`: the file ([mode_file.md](mode_file.md))"),
-        choice("mode_file_format", "tecplot11", {"tecplot11", "csv"},
-               "the 11 x 11 Tecplot zones of Yates' modes, or aerohopf's CSV"),
-        choice("length_unit", "in", {"in", "m"},
-               "Tecplot files: inches (with masses in lbf s^2/in) or metres (with kg)"),
-        numbers("frequencies_hz", {}, "Tecplot files, which carry no frequencies: one per mode, at least `n_modes`")
-            .range(0.0, 1e6)
-            .in("Hz"),
-        number("generalized_mass", d.generalized_mass,
-               "Tecplot files, which carry no masses: each mode's generalized mass in file units")
-            .range(1e-300, 1e300),
-        integer("n_modes", d.n_modes, "modes kept").range(1, 200),
-        numbers("damping_ratios", {}, "structural damping ratio of each mode, one per mode")
-            .range(0.0, 0.999999)
-            .computed_default("`n_modes` zeros"),
-        integer("n_chord", p.n_chord,
-                "plate elements chordwise (a multiple of 5, so that nodes fall on the root clamp's ends x/c = 0.2 "
-                "and 0.8)")
-            .range(1, 2000),
-        integer("n_span", p.n_span, "plate elements spanwise").range(1, 2000),
-        number("e1_pa", m.e1_pa, "Young's modulus along the grain (the grain runs along the quarter-chord line)")
-            .range(1.0, 1e13)
-            .in("Pa"),
-        number("e2_pa", m.e2_pa, "Young's modulus across the grain").range(1.0, 1e13).in("Pa"),
-        number("g12_pa", m.g12_pa, "in-plane shear modulus, calibrated (0.86 x the published 0.4392 GPa)")
-            .range(1.0, 1e13)
-            .in("Pa"),
-        number("g13_pa", m.g13_pa, "transverse shear modulus").range(1.0, 1e13).in("Pa"),
-        number("g23_pa", m.g23_pa, "transverse shear modulus").range(1.0, 1e13).in("Pa"),
-        number("nu12", m.nu12, "Poisson's ratio").range(-0.99, 0.99),
-        number("density_kg_m3", m.density_kg_m3, "material density").range(1e-6, 1e6).in("kg/m^3"),
-        number("min_thickness_m", p.min_thickness_m,
-               "thickness floor near the leading and trailing edges, where the section closes")
-            .range(1e-9, 1.0)
-            .in("m"),
-    };
-    return s;
-  }();
+  const StructureOptions d;
+  const PlateFeSpec& p = d.plate;
+  const OrthotropicMaterial& m = p.material;
+  static const TableSchema t{
+      "structure",
+      "Where the wing's modes come from. The defaults are the calibrated plate model of AGARD 445.6\n"
+      "([examples/agard445/structure_calibration.md](../examples/agard445/structure_calibration.md)).",
+      {
+          choice("model", "plate_fe", {"plate_fe", "mode_file"},
+                 "the plate finite-element model of the wing, or a mode file"),
+          path("mode_file", "with `mode_file`: the file ([mode_file.md](mode_file.md))"),
+          choice("mode_file_format", "tecplot11", {"tecplot11", "csv"},
+                 "the 11 x 11 Tecplot zones of Yates' modes, or aerohopf's CSV"),
+          choice("length_unit", "in", {"in", "m"},
+                 "Tecplot files: inches (with masses in lbf s^2/in) or metres (with kg)"),
+          numbers("frequencies_hz", {}, "Tecplot files, which carry no frequencies: one per mode, at least `n_modes`")
+              .range(0.0, 1e6)
+              .in("Hz"),
+          number("generalized_mass", d.generalized_mass,
+                 "Tecplot files, which carry no masses: each mode's generalized mass in file units")
+              .range(1e-300, 1e300),
+          integer("n_modes", d.n_modes, "modes kept").range(1, 200),
+          numbers("damping_ratios", {}, "structural damping ratio of each mode, one per mode")
+              .range(0.0, 0.999999)
+              .computed_default("`n_modes` zeros"),
+          integer("n_chord", p.n_chord,
+                  "plate elements chordwise (a multiple of 5, so that nodes fall on the root clamp's ends x/c = 0.2 "
+                  "and 0.8)")
+              .range(1, 2000),
+          integer("n_span", p.n_span, "plate elements spanwise").range(1, 2000),
+          number("e1_pa", m.e1_pa, "Young's modulus along the grain (the grain runs along the quarter-chord line)")
+              .range(1.0, 1e13)
+              .in("Pa"),
+          number("e2_pa", m.e2_pa, "Young's modulus across the grain").range(1.0, 1e13).in("Pa"),
+          number("g12_pa", m.g12_pa, "in-plane shear modulus, calibrated (0.86 x the published 0.4392 GPa)")
+              .range(1.0, 1e13)
+              .in("Pa"),
+          number("g13_pa", m.g13_pa, "transverse shear modulus").range(1.0, 1e13).in("Pa"),
+          number("g23_pa", m.g23_pa, "transverse shear modulus").range(1.0, 1e13).in("Pa"),
+          number("nu12", m.nu12, "Poisson's ratio").range(-0.99, 0.99),
+          number("density_kg_m3", m.density_kg_m3, "material density").range(1e-6, 1e6).in("kg/m^3"),
+          number("min_thickness_m", p.min_thickness_m,
+                 "thickness floor near the leading and trailing edges, where the section closes")
+              .range(1e-9, 1.0)
+              .in("m"),
+      }};
   return t;
 }
 

@@ -25,23 +25,22 @@ std::string error_of(const std::function<void()>& f) {
 }
 
 const TableSchema& test_schema() {
-  static const TableSchema t = [] {
-    TableSchema s;
-    s.name = "t";
-    s.keys = {
-        aerohopf::text("preset", "coarse", "a string"),
-        aerohopf::integer("n", 1, "an integer").range(0, 10),
-        aerohopf::number("x", 0.5, "a number").range(0.0, 10.0).in("m"),
-        aerohopf::choice("flux", "osher", {"osher", "roe"}, "a choice"),
-        aerohopf::numbers("list", {1.0, 2.0}, "numbers").range(0.0, 5.0),
-        aerohopf::number("computed", 0.0, "a computed default").computed_default("by preset"),
-        aerohopf::integer("dim", 30, "a renamed key").range(2, 1000).was("restart"),
-        aerohopf::number("size", 1.0, "in group a").only("a"),
-        aerohopf::number("size", 2.0, "in group b").only("b"),
-    };
-    s.groups = {{"a", "group a", ""}, {"b", "group b", "Group b's doc."}};
-    return s;
-  }();
+  static const TableSchema t{
+      "t",
+      "",
+      {
+          aerohopf::text("preset", "coarse", "a string"),
+          aerohopf::integer("n", 1, "an integer").range(0, 10),
+          aerohopf::number("x", 0.5, "a number").range(0.0, 10.0).in("m"),
+          aerohopf::choice("flux", "osher", {"osher", "roe"}, "a choice"),
+          aerohopf::numbers("list", {1.0, 2.0}, "numbers").range(0.0, 5.0),
+          aerohopf::number("computed", 0.0, "a computed default").computed_default("by preset"),
+          aerohopf::integer("dim", 30, "a renamed key").range(2, 1000).was("restart"),
+          aerohopf::number("size", 1.0, "in group a").only("a"),
+          aerohopf::number("size", 2.0, "in group b").only("b"),
+      },
+      {{"a", "group a", ""}, {"b", "group b", "Group b's doc."}},
+  };
   return t;
 }
 

@@ -14,10 +14,9 @@ namespace {
 
 /// Reads [hopf] against a schema whose keys take their defaults from `defaults`.
 MultigridSettings read(const std::string& text, const MultigridSettings& defaults) {
-  TableSchema schema;
-  schema.name = "hopf";
-  schema.keys = multigrid_keys(defaults);
-  schema.keys.push_back(preconditioner_key("flow_preconditioner", defaults, "the choice"));
+  const TableSchema schema{
+      "hopf", "",
+      concat({multigrid_keys(defaults), {preconditioner_key("flow_preconditioner", defaults, "the choice")}})};
   return read_multigrid_settings(CaseFile::parse(text, "case.toml").section(schema), "flow_preconditioner");
 }
 

@@ -3,8 +3,10 @@
 // its type, default, range or accepted values, unit and a one-line help. Section (case_file.hpp)
 // reads values through it, so a key's default and range exist in one place; `aerohopf keys`
 // prints it and docs/case_file.md is generated from it.
+#include <initializer_list>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace aerohopf {
@@ -69,8 +71,17 @@ struct KeyGroup {
   std::string doc;      ///< markdown before the group's keys
 };
 
-/// One top-level table of a case file.
+/// One top-level table of a case file, written as one initializer next to its reader:
+/// `static const TableSchema t{"flow", "doc", {number(...), ...}};`.
 struct TableSchema {
+  TableSchema(std::string table_name, std::string table_doc, std::vector<KeySpec> table_keys,
+              std::vector<KeyGroup> table_groups = {}, std::string table_notes = {})
+      : name(std::move(table_name)),
+        doc(std::move(table_doc)),
+        keys(std::move(table_keys)),
+        groups(std::move(table_groups)),
+        notes(std::move(table_notes)) {}
+
   std::string name;
   std::string doc;  ///< markdown before the table's keys
   std::vector<KeySpec> keys;
@@ -83,6 +94,10 @@ struct TableSchema {
   /// The key whose former name is `name`, or nullptr.
   const KeySpec* renamed(std::string_view name) const;
 };
+
+/// The lists one after another: a table's keys with lists made elsewhere among them (the
+/// multigrid keys of [steady] and [hopf], the O-grid keys of [grid]).
+std::vector<KeySpec> concat(std::initializer_list<std::vector<KeySpec>> lists);
 
 /// "number, 0 to 1", "integer, at least 2", "`osher` | `roe`", ... (the type column).
 std::string type_text(const KeySpec& k);
