@@ -72,7 +72,7 @@ aerohopf_module(coupling
 
 aerohopf_module(timedomain
   SOURCES timedomain/response_analysis.cpp timedomain/matrix_pencil.cpp timedomain/transient.cpp
-          timedomain/transient_cvode.cpp timedomain/transient_ida.cpp
+          timedomain/transient_integrator.cpp timedomain/transient_cvode.cpp timedomain/transient_ida.cpp
   PUBLIC_DEPS aerohopf::core aerohopf::stability aerohopf::sundials)
 
 # The flutter workflow: the case tables of a flutter point, the model at any Mach number, the

@@ -22,21 +22,20 @@ namespace {
 
 constexpr const char* who = "integrate_cvode";
 
+constexpr detail::IntegratorCalls kCalls = AEROHOPF_INTEGRATOR_CALLS(who, CVode, CVodeGetNumRhsEvals);
+
 struct CvodeDeleter {
   void operator()(void* mem) const noexcept { CVodeFree(&mem); }
 };
 
-struct Session {
+struct Session : detail::SessionBase {
   const stability::DynamicalSystem* sys = nullptr;
   const std::vector<double>* p = nullptr;
   const TransientOptions* o = nullptr;
   std::size_t n = 0;
-  sun::CallbackGuard guard;
-  std::string solver_text;  // latest CVODE error-handler message
   std::unique_ptr<stability::ShiftedSolver> prec;
   double prec_gamma = 0.0;  // gamma_p the preconditioner was built at
   bool no_prec = false;     // shifted_solver gave nullptr once: identity from then on
-  long setups = 0, solves = 0;
   std::vector<double> zero_im, z_re, z_im;
 };
 
@@ -104,46 +103,7 @@ int psolve_fn(sun::real t, N_Vector /*y*/, N_Vector /*fy*/, N_Vector r, N_Vector
   });
 }
 
-void check(int flag, const char* what) {
-  if (flag < 0) fail("{}: {} failed: {} ({})", who, what, detail::take_c_string(CVodeGetReturnFlagName(flag)), flag);
-}
-
-void configure(void* mem, Session& s, const TransientOptions& o, SUNLinearSolver ls, bool precond) {
-  check(CVodeSetUserData(mem, &s), "CVodeSetUserData");
-  check(CVodeSStolerances(mem, o.rtol, o.atol), "CVodeSStolerances");
-  check(CVodeSetLinearSolver(mem, ls, nullptr), "CVodeSetLinearSolver");
-  check(CVodeSetJacTimes(mem, nullptr, jtimes_fn), "CVodeSetJacTimes");
-  if (precond) check(CVodeSetPreconditioner(mem, psetup_fn, psolve_fn), "CVodeSetPreconditioner");
-  check(CVodeSetEpsLin(mem, o.eps_lin), "CVodeSetEpsLin");
-  check(CVodeSetMaxOrd(mem, o.max_order), "CVodeSetMaxOrd");
-  check(CVodeSetStopTime(mem, o.t_end), "CVodeSetStopTime");
-  if (o.max_step > 0.0) check(CVodeSetMaxStep(mem, o.max_step), "CVodeSetMaxStep");
-  if (o.initial_step > 0.0) check(CVodeSetInitStep(mem, o.initial_step), "CVodeSetInitStep");
-}
-
-void collect(void* mem, const Session& s, TransientStats& st) {
-  CVodeGetNumSteps(mem, &st.steps);
-  CVodeGetNumRhsEvals(mem, &st.rhs_evals);
-  CVodeGetNumLinIters(mem, &st.linear_iterations);
-  CVodeGetNumNonlinSolvIters(mem, &st.nonlinear_iterations);
-  CVodeGetNumErrTestFails(mem, &st.error_test_fails);
-  CVodeGetNumNonlinSolvConvFails(mem, &st.nonlinear_conv_fails);
-  CVodeGetLastStep(mem, &st.last_step);
-  CVodeGetLastOrder(mem, &st.order);
-  st.preconditioner_setups = s.setups;
-  st.preconditioner_solves = s.solves;
-}
-
-std::string failure(void* mem, Session& s, int flag) {
-  double t = 0.0, h = 0.0;
-  long steps = 0;
-  CVodeGetCurrentTime(mem, &t);
-  CVodeGetCurrentStep(mem, &h);
-  CVodeGetNumSteps(mem, &steps);
-  std::string callback = detail::take_callback_error(s.guard);
-  return detail::failure_text(detail::take_c_string(CVodeGetReturnFlagName(flag)), flag, t, steps + 1, h, s.solver_text,
-                              callback);
-}
+void check(int flag, const char* call) { detail::check(kCalls, flag, call); }
 
 }  // namespace
 
@@ -174,26 +134,15 @@ TransientResult integrate_cvode(const stability::DynamicalSystem& sys, std::vect
   detail::LinSolPtr ls = detail::make_spgmr(y.get(), pretype, options.krylov_dim, ctx, who);
   std::unique_ptr<void, CvodeDeleter> mem(CVodeCreate(CV_BDF, ctx));  // freed before ls
   if (!mem) fail("{}: CVodeCreate failed", who);
-  check(CVodeSetErrHandlerFn(mem.get(), detail::record_error, &s.solver_text), "CVodeSetErrHandlerFn");
-  check(CVodeInit(mem.get(), rhs_fn, options.t0, y.get()), "CVodeInit");
-  configure(mem.get(), s, options, ls.get(), precond);
+  check(CVodeSetErrHandlerFn(mem.get(), detail::record_error, &s.solver_text), "SetErrHandlerFn");
+  check(CVodeInit(mem.get(), rhs_fn, options.t0, y.get()), "Init");
+  detail::attach(kCalls, mem.get(), &s, options, ls.get());
+  check(CVodeSetJacTimes(mem.get(), nullptr, jtimes_fn), "SetJacTimes");
+  if (precond) check(CVodeSetPreconditioner(mem.get(), psetup_fn, psolve_fn), "SetPreconditioner");
+  detail::set_limits(kCalls, mem.get(), options);
 
-  detail::Stepper st;
-  st.w = &w0;
-  st.step = [&](double& t) {
-    const int flag = CVode(mem.get(), options.t_end, y.get(), &t, CV_ONE_STEP);
-    if (flag >= 0) s.guard.clear();  // a callback failed but CVODE recovered (smaller step)
-    return flag;
-  };
-  st.interpolate = [&](double t, std::vector<double>& out) {
-    N_VSetArrayPointer(out.data(), dense.get());
-    const int flag = CVodeGetDky(mem.get(), t, 0, dense.get());
-    N_VSetArrayPointer(nullptr, dense.get());
-    return flag;
-  };
-  st.stats = [&](TransientStats& stats) { collect(mem.get(), s, stats); };
-  st.failure = [&](int flag) { return failure(mem.get(), s, flag); };
-  return detail::march(options, st, observer, who);
+  const auto one_step = [&](double& t) { return CVode(mem.get(), options.t_end, y.get(), &t, CV_ONE_STEP); };
+  return detail::integrate(kCalls, mem.get(), s, w0, dense.get(), one_step, options, observer);
 }
 
 }  // namespace aerohopf::timedomain

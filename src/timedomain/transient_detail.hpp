@@ -1,7 +1,9 @@
 #pragma once
 // Private pieces shared by the CVODE and IDA transient drivers: option checks, the stepping loop
 // (observer calls, dense output, finiteness checks, the step cap) behind a small Stepper of hooks,
-// and the failure message that names the integrator flag and the callback's error. Not installed.
+// the failure message that names the integrator flag and the callback's error, and the setup,
+// statistics and failure report written once against a table of the calls both integrators have.
+// Not installed.
 #include <sundials/sundials_linearsolver.h>
 
 #include <functional>
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "aerohopf/sundials/trampoline.hpp"
+#include "aerohopf/sundials/version.hpp"
 #include "aerohopf/timedomain/transient.hpp"
 
 namespace aerohopf::timedomain::detail {
@@ -61,5 +64,90 @@ using LinSolPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinSol
 
 /// SUNLinSol_SPGMR with the given preconditioning type (SUN_PREC_*) and Krylov dimension.
 LinSolPtr make_spgmr(N_Vector tmpl, int pretype, int krylov_dim, SUNContext ctx, const char* who);
+
+/// The calls CVODE and IDA both have, with one signature under each one's prefix (CVodeSetMaxOrd,
+/// IDASetMaxOrd, ...), so that the pieces below serve either integrator.
+struct IntegratorCalls {
+  const char* who = nullptr;     ///< "integrate_cvode", "integrate_ida": the messages' first word
+  const char* prefix = nullptr;  ///< "CVode", "IDA": the calls' names in messages
+  char* (*flag_name)(long flag) = nullptr;
+  int (*set_user_data)(void* mem, void* user) = nullptr;
+  int (*ss_tolerances)(void* mem, sundials::real rtol, sundials::real atol) = nullptr;
+  int (*set_linear_solver)(void* mem, SUNLinearSolver ls, SUNMatrix a) = nullptr;
+  int (*set_eps_lin)(void* mem, sundials::real eps) = nullptr;
+  int (*set_max_ord)(void* mem, int order) = nullptr;
+  int (*set_stop_time)(void* mem, sundials::real t) = nullptr;
+  int (*set_max_step)(void* mem, sundials::real h) = nullptr;
+  int (*set_init_step)(void* mem, sundials::real h) = nullptr;
+  int (*get_dky)(void* mem, sundials::real t, int k, N_Vector dky) = nullptr;
+  int (*get_num_steps)(void* mem, long* n) = nullptr;
+  int (*get_num_res_evals)(void* mem, long* n) = nullptr;  ///< CVodeGetNumRhsEvals, IDAGetNumResEvals
+  int (*get_num_lin_iters)(void* mem, long* n) = nullptr;
+  int (*get_num_nonlin_solv_iters)(void* mem, long* n) = nullptr;
+  int (*get_num_err_test_fails)(void* mem, long* n) = nullptr;
+  int (*get_num_nonlin_solv_conv_fails)(void* mem, long* n) = nullptr;
+  int (*get_last_step)(void* mem, sundials::real* h) = nullptr;
+  int (*get_last_order)(void* mem, int* order) = nullptr;
+  int (*get_current_time)(void* mem, sundials::real* t) = nullptr;
+  int (*get_current_step)(void* mem, sundials::real* h) = nullptr;
+};
+
+/// The IntegratorCalls of the integrator whose calls are PREFIX##SetUserData, PREFIX##GetDky, ...
+/// (CVode, IDA), its messages starting with WHO. RES_EVALS is the one call named otherwise: the
+/// count of right-hand side or residual evaluations (CVodeGetNumRhsEvals, IDAGetNumResEvals).
+#define AEROHOPF_INTEGRATOR_CALLS(WHO, PREFIX, RES_EVALS)                 \
+  [] {                                                                    \
+    ::aerohopf::timedomain::detail::IntegratorCalls c;                    \
+    c.who = WHO;                                                          \
+    c.prefix = #PREFIX;                                                   \
+    c.flag_name = PREFIX##GetReturnFlagName;                              \
+    c.set_user_data = PREFIX##SetUserData;                                \
+    c.ss_tolerances = PREFIX##SStolerances;                               \
+    c.set_linear_solver = PREFIX##SetLinearSolver;                        \
+    c.set_eps_lin = PREFIX##SetEpsLin;                                    \
+    c.set_max_ord = PREFIX##SetMaxOrd;                                    \
+    c.set_stop_time = PREFIX##SetStopTime;                                \
+    c.set_max_step = PREFIX##SetMaxStep;                                  \
+    c.set_init_step = PREFIX##SetInitStep;                                \
+    c.get_dky = PREFIX##GetDky;                                           \
+    c.get_num_steps = PREFIX##GetNumSteps;                                \
+    c.get_num_res_evals = RES_EVALS;                                      \
+    c.get_num_lin_iters = PREFIX##GetNumLinIters;                         \
+    c.get_num_nonlin_solv_iters = PREFIX##GetNumNonlinSolvIters;          \
+    c.get_num_err_test_fails = PREFIX##GetNumErrTestFails;                \
+    c.get_num_nonlin_solv_conv_fails = PREFIX##GetNumNonlinSolvConvFails; \
+    c.get_last_step = PREFIX##GetLastStep;                                \
+    c.get_last_order = PREFIX##GetLastOrder;                              \
+    c.get_current_time = PREFIX##GetCurrentTime;                          \
+    c.get_current_step = PREFIX##GetCurrentStep;                          \
+    return c;                                                             \
+  }()
+
+/// What every run keeps besides its system: the callbacks' guard, the solver's latest
+/// error-handler message (record_error writes it) and the preconditioner's counts.
+struct SessionBase {
+  sundials::CallbackGuard guard;
+  std::string solver_text;
+  long setups = 0, solves = 0;
+};
+
+/// Throws aerohopf::Error for a negative flag: "{who}: {prefix}{call} failed: {flag name} ({flag})".
+void check(const IntegratorCalls& c, int flag, const char* call);
+
+/// The first part of the setup, before the integrator's own callbacks: `user` as the callbacks'
+/// user data, the tolerances and the linear solver `ls` (without a matrix).
+void attach(const IntegratorCalls& c, void* mem, void* user, const TransientOptions& o, SUNLinearSolver ls);
+
+/// The rest of the setup: the linear tolerance factor, the largest order, the stop time at t_end
+/// and, where set, the largest and the first step.
+void set_limits(const IntegratorCalls& c, void* mem, const TransientOptions& o);
+
+/// Runs the integrator from its initial state `w` (the state its N_Vector views) as march() does:
+/// `one_step` takes one step towards t_end and returns the flag; a callback failure the
+/// integrator recovered from is forgotten. Dense output goes through `dense`, an empty view made
+/// in the run's context; the statistics and the failure text come from the calls and `s`.
+TransientResult integrate(const IntegratorCalls& c, void* mem, SessionBase& s, std::vector<double>& w, N_Vector dense,
+                          const std::function<int(double& t)>& one_step, const TransientOptions& o,
+                          const TransientObserver& observer);
 
 }  // namespace aerohopf::timedomain::detail

@@ -21,17 +21,16 @@ namespace {
 
 constexpr const char* who = "integrate_ida";
 
+constexpr detail::IntegratorCalls kCalls = AEROHOPF_INTEGRATOR_CALLS(who, IDA, IDAGetNumResEvals);
+
 struct IdaDeleter {
   void operator()(void* mem) const noexcept { IDAFree(&mem); }
 };
 
-struct Session {
+struct Session : detail::SessionBase {
   const ResidualSystem* sys = nullptr;
   std::size_t n = 0;
-  sun::CallbackGuard guard;
-  std::string solver_text;
   std::unique_ptr<ResidualPreconditioner> prec;  // null: identity
-  long setups = 0, solves = 0;
   std::vector<double> z;
 };
 
@@ -84,46 +83,7 @@ int psolve_fn(sun::real t, N_Vector /*w*/, N_Vector /*wdot*/, N_Vector /*f*/, N_
   });
 }
 
-void check(int flag, const char* what) {
-  if (flag < 0) fail("{}: {} failed: {} ({})", who, what, detail::take_c_string(IDAGetReturnFlagName(flag)), flag);
-}
-
-void configure(void* mem, Session& s, const TransientOptions& o, SUNLinearSolver ls) {
-  check(IDASetUserData(mem, &s), "IDASetUserData");
-  check(IDASStolerances(mem, o.rtol, o.atol), "IDASStolerances");
-  check(IDASetLinearSolver(mem, ls, nullptr), "IDASetLinearSolver");
-  check(IDASetJacTimes(mem, nullptr, jtimes_fn), "IDASetJacTimes");
-  if (o.precondition) check(IDASetPreconditioner(mem, psetup_fn, psolve_fn), "IDASetPreconditioner");
-  check(IDASetEpsLin(mem, o.eps_lin), "IDASetEpsLin");
-  check(IDASetMaxOrd(mem, o.max_order), "IDASetMaxOrd");
-  check(IDASetStopTime(mem, o.t_end), "IDASetStopTime");
-  if (o.max_step > 0.0) check(IDASetMaxStep(mem, o.max_step), "IDASetMaxStep");
-  if (o.initial_step > 0.0) check(IDASetInitStep(mem, o.initial_step), "IDASetInitStep");
-}
-
-void collect(void* mem, const Session& s, TransientStats& st) {
-  IDAGetNumSteps(mem, &st.steps);
-  IDAGetNumResEvals(mem, &st.rhs_evals);
-  IDAGetNumLinIters(mem, &st.linear_iterations);
-  IDAGetNumNonlinSolvIters(mem, &st.nonlinear_iterations);
-  IDAGetNumErrTestFails(mem, &st.error_test_fails);
-  IDAGetNumNonlinSolvConvFails(mem, &st.nonlinear_conv_fails);
-  IDAGetLastStep(mem, &st.last_step);
-  IDAGetLastOrder(mem, &st.order);
-  st.preconditioner_setups = s.setups;
-  st.preconditioner_solves = s.solves;
-}
-
-std::string failure(void* mem, Session& s, int flag) {
-  double t = 0.0, h = 0.0;
-  long steps = 0;
-  IDAGetCurrentTime(mem, &t);
-  IDAGetCurrentStep(mem, &h);
-  IDAGetNumSteps(mem, &steps);
-  std::string callback = detail::take_callback_error(s.guard);
-  return detail::failure_text(detail::take_c_string(IDAGetReturnFlagName(flag)), flag, t, steps + 1, h, s.solver_text,
-                              callback);
-}
+void check(int flag, const char* call) { detail::check(kCalls, flag, call); }
 
 }  // namespace
 
@@ -147,26 +107,17 @@ TransientResult integrate_ida(const ResidualSystem& sys, std::vector<double> w0,
       detail::make_spgmr(y.get(), options.precondition ? SUN_PREC_LEFT : SUN_PREC_NONE, options.krylov_dim, ctx, who);
   std::unique_ptr<void, IdaDeleter> mem(IDACreate(ctx));  // freed before ls
   if (!mem) fail("{}: IDACreate failed", who);
-  check(IDASetErrHandlerFn(mem.get(), detail::record_error, &s.solver_text), "IDASetErrHandlerFn");
-  check(IDAInit(mem.get(), res_fn, options.t0, y.get(), yp.get()), "IDAInit");
-  configure(mem.get(), s, options, ls.get());
+  check(IDASetErrHandlerFn(mem.get(), detail::record_error, &s.solver_text), "SetErrHandlerFn");
+  check(IDAInit(mem.get(), res_fn, options.t0, y.get(), yp.get()), "Init");
+  detail::attach(kCalls, mem.get(), &s, options, ls.get());
+  check(IDASetJacTimes(mem.get(), nullptr, jtimes_fn), "SetJacTimes");
+  if (options.precondition) check(IDASetPreconditioner(mem.get(), psetup_fn, psolve_fn), "SetPreconditioner");
+  detail::set_limits(kCalls, mem.get(), options);
 
-  detail::Stepper st;
-  st.w = &w0;
-  st.step = [&](double& t) {
-    const int flag = IDASolve(mem.get(), options.t_end, &t, y.get(), yp.get(), IDA_ONE_STEP);
-    if (flag >= 0) s.guard.clear();  // a callback failed but IDA recovered (smaller step)
-    return flag;
+  const auto one_step = [&](double& t) {
+    return IDASolve(mem.get(), options.t_end, &t, y.get(), yp.get(), IDA_ONE_STEP);
   };
-  st.interpolate = [&](double t, std::vector<double>& out) {
-    N_VSetArrayPointer(out.data(), dense.get());
-    const int flag = IDAGetDky(mem.get(), t, 0, dense.get());
-    N_VSetArrayPointer(nullptr, dense.get());
-    return flag;
-  };
-  st.stats = [&](TransientStats& stats) { collect(mem.get(), s, stats); };
-  st.failure = [&](int flag) { return failure(mem.get(), s, flag); };
-  return detail::march(options, st, observer, who);
+  return detail::integrate(kCalls, mem.get(), s, w0, dense.get(), one_step, options, observer);
 }
 
 }  // namespace aerohopf::timedomain
