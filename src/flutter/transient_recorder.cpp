@@ -18,8 +18,6 @@ namespace aerohopf::flutter::detail {
 
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586476925;
-
 nlohmann::json estimate_json(const timedomain::DampingEstimate& e) {
   return {{"method", e.method},
           {"valid", e.valid},

@@ -1,5 +1,6 @@
 #pragma once
-// Internal to the flutter module: the observer of a transient run (transient_run.cpp).
+// Internal to the flutter module, shared by transient_run.cpp and transient_recorder.cpp: the
+// observer of a transient run, its damping analysis and 2 pi.
 #include <fstream>
 #include <string>
 #include <vector>
@@ -9,6 +10,9 @@
 #include "aerohopf/timedomain/transient.hpp"
 
 namespace aerohopf::flutter::detail {
+
+/// 2 pi: a reference period from its frequency, a log decrement from a growth rate.
+inline constexpr double kTwoPi = 6.283185307179586476925;
 
 /// The observer of a run: a history.csv row per step (flushed, so a failed run keeps it), the
 /// analysed coordinate's samples, a progress line per reference period, the divergence checks
