@@ -56,7 +56,7 @@ add_subdirectory(timedomain)
 add_subdirectory(flutter)
 add_subdirectory(app)
 
-# The source tree's rules (tests/layout/check_layout.cmake): module dependencies and formatting.
+# The source tree's rules (tests/layout/check_layout.cmake): module dependencies, file length, formatting.
 find_program(AEROHOPF_CLANG_FORMAT NAMES clang-format clang-format-14)
 add_test(NAME layout.dependencies_and_format
          COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DCLANG_FORMAT=${AEROHOPF_CLANG_FORMAT}

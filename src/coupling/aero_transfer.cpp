@@ -10,6 +10,7 @@
 #include <mutex>
 #include <utility>
 
+#include "aerohopf/core/constants.hpp"
 #include "aerohopf/core/error.hpp"
 #include "aerohopf/sundials/krylov.hpp"
 #include "flow_shifted_ilu.hpp"
@@ -19,7 +20,6 @@ namespace aerohopf::coupling {
 namespace {
 
 using Complex = std::complex<double>;
-constexpr double kPi = 3.14159265358979323846;
 
 /// Y = (A - i omega)^{-1} B column by column: GMRES on the real 2N form [[A, omega], [-omega, A]]
 /// of the float-stored A2, with the block ILU of the shifted first-order Jacobian as right

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "aerohopf/core/constants.hpp"
 #include "aerohopf/core/error.hpp"
 #include "aerohopf/core/progress.hpp"
 #include "aerohopf/core/resources.hpp"
@@ -148,7 +149,6 @@ stability::HopfOptions hopf_options(const HopfCase& hc, const coupling::Aeroelas
 }
 
 nlohmann::json flutter_quantities(const HopfModel& m, double mach, double mu, double r, double omega) {
-  constexpr double pi = 3.14159265358979323846;
   nlohmann::json j;
   j["mach"] = mach;
   j["mu"] = mu;
@@ -156,7 +156,7 @@ nlohmann::json flutter_quantities(const HopfModel& m, double mach, double mu, do
   j["omega"] = omega;
   const HopfCase& hc = m.hc;
   if (hc.pitch_plunge) {
-    const double u_star = hc.pp.u_star * r, mass_ratio = 1.0 / (pi * mu);
+    const double u_star = hc.pp.u_star * r, mass_ratio = 1.0 / (kPi * mu);
     j["u_star"] = u_star;
     j["mass_ratio"] = mass_ratio;
     j["fsi"] = u_star / std::sqrt(mass_ratio);  // the speed index V* = U / (b omega_alpha sqrt(mass ratio))
@@ -170,7 +170,7 @@ nlohmann::json flutter_quantities(const HopfModel& m, double mach, double mu, do
   j["U_inf"] = U;
   j["rho_inf"] = rho;
   j["omega_rad_s"] = omega_rad_s;
-  j["freq_hz"] = omega_rad_s / (2.0 * pi);
+  j["freq_hz"] = omega_rad_s / (2.0 * kPi);
   j["mass_ratio"] = mass_ratio;
   j["fsi"] = U / (hc.fsi_b * hc.fsi_omega_alpha * std::sqrt(mass_ratio));
   j["freq_ratio"] = omega_rad_s / hc.fsi_omega_alpha;

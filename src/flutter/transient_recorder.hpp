@@ -5,14 +5,12 @@
 #include <string>
 #include <vector>
 
+#include "aerohopf/core/constants.hpp"
 #include "aerohopf/core/resources.hpp"
 #include "aerohopf/flutter/transient_run.hpp"
 #include "aerohopf/timedomain/transient.hpp"
 
 namespace aerohopf::flutter::detail {
-
-/// 2 pi: a reference period from its frequency, a log decrement from a growth rate.
-inline constexpr double kTwoPi = 6.283185307179586476925;
 
 /// The observer of a run: a history.csv row per step (flushed, so a failed run keeps it), the
 /// analysed coordinate's samples, a progress line per reference period, the divergence checks

@@ -91,7 +91,7 @@ TransientRun run_transient(const TransientCase& tc, const TransientModel& m, con
   start_results(out, {"history.csv", "transient.json", "history.gp", "history.png", "transient.pvd", "snapshots"});
   const coupling::AeroelasticSystem& sys = *m.sys;
   const std::size_t nf = sys.n_flow(), n = static_cast<std::size_t>(sys.n_modes());
-  const double period = detail::kTwoPi / omega_ref;
+  const double period = kTwoPi / omega_ref;
   const timedomain::TransientOptions to = transient_options(tc, period);
   std::vector<double> w =
       m.model.hc.full_form ? static_equilibrium(*m.dyn, m.w0, p, m.model.hc.sweep_speed ? 1 : 0, m.sopts) : m.w0;

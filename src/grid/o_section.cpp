@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "aerohopf/core/constants.hpp"
 #include "aerohopf/core/error.hpp"
 
 namespace aerohopf::grid {
@@ -55,7 +56,6 @@ double wall_eta(const AerofoilSection& s, const OStation& st, double a, double x
 
 void fill_o_station(Block& b, int k, const AerofoilSection& s, const OStation& st, const OGridParams& p,
                     double reference_chord) {
-  constexpr double kPi = 3.14159265358979323846;
   const int ni = p.n_around, nj = p.n_normal;
   AEROHOPF_CHECK(ni % 2 == 1 && ni >= 9, "grid.n_around = {} must be odd and at least 9", ni);
   // The nose radius of the thickness-scaled section is scale^2 r; the ellipse through the nose

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "aerohopf/core/constants.hpp"
 #include "aerohopf/core/error.hpp"
 #include "hopf_continuation_detail.hpp"
 
@@ -15,8 +16,6 @@ namespace aerohopf::stability {
 namespace {
 
 using namespace detail;
-
-constexpr double pi = 3.14159265358979323846;
 
 Coords automatic_scales(const Point& pt, const ContinuationOptions& o) {
   const Coords c = coords(pt);
@@ -156,7 +155,7 @@ Outcome Tracer::arclength_step(double ds) {
       len += d * d;
     }
     len = std::sqrt(len);
-    const double turn = len > 0.0 ? std::acos(std::clamp(along / len, -1.0, 1.0)) * 180.0 / pi : 180.0;
+    const double turn = len > 0.0 ? std::acos(std::clamp(along / len, -1.0, 1.0)) * 180.0 / kPi : 180.0;
     if (turn > turn_limit_) {
       out.ok = false;
       out.why = fmt::format("the corrector jumped: its secant turned by {:.1f} deg (> {:.1f}; max_turn_deg = {:.1f})",

@@ -3,15 +3,14 @@
 // [pitch_plunge] table reader.
 #include "aerohopf/structure/pitch_plunge.hpp"
 
+#include "aerohopf/core/constants.hpp"
 #include "aerohopf/core/error.hpp"
 
 #include <cmath>
 
 namespace aerohopf::structure {
 
-namespace {
-constexpr double pi = 3.14159265358979323846;
-}  // namespace
+namespace {}  // namespace
 
 PitchPlungeParams isogai_case_a(double u_star) {
   PitchPlungeParams p;  // the defaults are case A
@@ -46,7 +45,7 @@ StructuralModel pitch_plunge_structure(const PitchPlungeParams& p) {
 
 double pitch_plunge_mu(const PitchPlungeParams& p) {
   check_pitch_plunge(p);
-  return 1.0 / (pi * p.mass_ratio);
+  return 1.0 / (kPi * p.mass_ratio);
 }
 
 double speed_index(const PitchPlungeParams& p) {
@@ -56,13 +55,13 @@ double speed_index(const PitchPlungeParams& p) {
 
 double speed_index_from_mu(double mu, double u_star) {
   AEROHOPF_CHECK(mu >= 0 && u_star > 0, "speed_index_from_mu: mu = {} must be >= 0 and U* = {} positive", mu, u_star);
-  return u_star * std::sqrt(pi * mu);
+  return u_star * std::sqrt(kPi * mu);
 }
 
 double mu_from_speed_index(double v_star, double u_star) {
   AEROHOPF_CHECK(v_star >= 0 && u_star > 0, "mu_from_speed_index: V* = {} must be >= 0 and U* = {} positive", v_star,
                  u_star);
-  return v_star * v_star / (pi * u_star * u_star);
+  return v_star * v_star / (kPi * u_star * u_star);
 }
 
 Eigen::Vector3d pitch_plunge_position(const Eigen::Vector3d& x0, const Eigen::Vector3d& elastic_axis, double h,
@@ -101,7 +100,7 @@ const TableSchema& pitch_plunge_schema() {
               .range(1e-12, 1e4)
               .in("b^2"),
           number("omega_ratio", d.omega_ratio, "omega_h / omega_alpha").range(1e-6, 1e6),
-          number("mass_ratio", d.mass_ratio, "m / (pi rho_inf b^2)").range(1e-6, 1e9),
+          number("mass_ratio", d.mass_ratio, "m / (kPi rho_inf b^2)").range(1e-6, 1e9),
           number("u_star", d.u_star, "U* = U / (b omega_alpha), the reference speed (U_ref)")
               .range(1e-9, 1e9)
               .computed_default("(required)"),

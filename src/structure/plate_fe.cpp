@@ -4,6 +4,7 @@
 // near the leading edge; the assumed transverse shear strains keep the element free of locking.
 #include "aerohopf/structure/plate_fe.hpp"
 
+#include "aerohopf/core/constants.hpp"
 #include "aerohopf/core/error.hpp"
 
 #include <Spectra/MatOp/SparseSymMatProd.h>
@@ -20,7 +21,6 @@ namespace aerohopf::structure {
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
 using Mat12 = Eigen::Matrix<double, 12, 12>;
 using Row12 = Eigen::Matrix<double, 1, 12>;
 constexpr std::array<double, 4> node_r{-1.0, 1.0, 1.0, -1.0};
@@ -139,10 +139,10 @@ void scatter(const PlateFeModel& model, const std::array<int, 4>& nodes, const M
 double Planform::chord(double y) const { return root_chord_m + (tip_chord_m - root_chord_m) * y / semispan_m; }
 
 double Planform::leading_edge_x(double y) const {
-  return 0.25 * root_chord_m + y * std::tan(quarter_chord_sweep_deg * pi / 180.0) - 0.25 * chord(y);
+  return 0.25 * root_chord_m + y * std::tan(quarter_chord_sweep_deg * kPi / 180.0) - 0.25 * chord(y);
 }
 
-double Planform::quarter_chord_angle() const { return 0.5 * pi - quarter_chord_sweep_deg * pi / 180.0; }
+double Planform::quarter_chord_angle() const { return 0.5 * kPi - quarter_chord_sweep_deg * kPi / 180.0; }
 
 OrthotropicMaterial OrthotropicMaterial::isotropic(double e_pa, double nu, double density_kg_m3) {
   OrthotropicMaterial m;
@@ -309,7 +309,7 @@ PlateModes PlateFeModel::solve(int n_modes) const {
       if (f >= 0) shape[static_cast<std::size_t>(a)](2) = v(f);
     }
     out.modes.shapes.push_back(std::move(shape));
-    out.modes.frequencies_hz.push_back(std::sqrt(std::max(out.omega2(k), 0.0)) / (2.0 * pi));
+    out.modes.frequencies_hz.push_back(std::sqrt(std::max(out.omega2(k), 0.0)) / (2.0 * kPi));
     out.modes.generalized_masses.push_back(v.dot(m_ * v));
   }
   return out;

@@ -72,13 +72,16 @@ TEST(CliHopfIncidence, FullFormMatchesReducedAtZeroAndMirrorsAtPlusMinusOneDegre
 TEST(CliHopfIncidence, TransientsFromTheStaticEquilibriumConfirmTheHopfPointAtOneDegree) {
   // `aerohopf verify` at 1 deg: CVODE transients of the whole coupled system, each from the
   // static aeroelastic equilibrium at its own density (0.98 and 1.02 times the Hopf mu, kicked in
-  // the first mode), against the full-form Hopf point. Measured: the neutral density -0.13 % and
-  // the frequency -0.11 % from the Hopf point, growth rates -3.7e-3 and +4.2e-3; the Hopf point
-  // itself is 2.7 % above the symmetric case's, so the transients see the incidence's effect.
+  // the first mode), 4 periods each, against the full-form Hopf point. Measured: the neutral
+  // density -0.12 % and the frequency -0.05 % from the Hopf point, growth rates -3.8e-3 and
+  // +4.3e-3; the Hopf point itself is 2.7 % above the symmetric case's, so the transients see the
+  // incidence's effect. (With the default 5 periods the run at 1.02 took 10,284 CVODE steps, its
+  // step held at 0.0096 from the first period on, against 791 steps for 4 periods: CVODE's first
+  // step depends on t_end, and its step control can lock onto a small step here.)
   const std::string dir = scratch_dir("cli_verify_incidence");
   std::string out;
   ASSERT_EQ(run_cli("verify " + source_path("examples/agard445_incidence/agard445_incidence.toml") + " --out " + dir +
-                        " --set grid.preset=tiny --set 'verify.factors=[0.98,1.02]'",
+                        " --set grid.preset=tiny --set 'verify.factors=[0.98,1.02]' --set transient.periods=4",
                     &out),
             0)
       << out;

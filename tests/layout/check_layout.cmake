@@ -2,6 +2,7 @@
 #  - the module dependencies of docs/architecture.md: the continuation toolkit (stability,
 #    timedomain) never includes the CFD side (grid, flow, structure, coupling, flutter), and no
 #    library module includes the app;
+#  - no C++ file of the tree is over 400 lines (a longer one is split by theme);
 #  - with CLANG_FORMAT, every C++ file of the tree is formatted as .clang-format says.
 set(errors 0)
 
@@ -28,9 +29,20 @@ file(GLOB_RECURSE library ${SRC}/include/aerohopf/* ${SRC}/src/core/* ${SRC}/src
 forbid_includes("a library module includes the app"
                 "#include \"(\\.\\./)*app/|#include \"(commands|case_tables|hopf_case)\\.hpp\"" ${library})
 
+file(GLOB_RECURSE cxx ${SRC}/include/*.hpp ${SRC}/src/*.cpp ${SRC}/src/*.hpp ${SRC}/tests/*.cpp ${SRC}/tests/*.hpp
+     ${SRC}/examples/*.cpp ${SRC}/bench/*.cpp ${SRC}/bench/*.hpp ${SRC}/fuzz/*.cpp ${SRC}/fuzz/*.hpp)
+set(max_lines 400)
+foreach(f IN LISTS cxx)
+  file(READ ${f} text)
+  string(REGEX MATCHALL "\n" newlines "${text}")
+  list(LENGTH newlines n)
+  if(n GREATER max_lines)
+    message(SEND_ERROR "${f}: ${n} lines, over ${max_lines}: split it by theme")
+    math(EXPR errors "${errors} + 1")
+  endif()
+endforeach()
+
 if(CLANG_FORMAT)
-  file(GLOB_RECURSE cxx ${SRC}/include/*.hpp ${SRC}/src/*.cpp ${SRC}/src/*.hpp ${SRC}/tests/*.cpp ${SRC}/tests/*.hpp
-       ${SRC}/examples/*.cpp ${SRC}/bench/*.cpp ${SRC}/fuzz/*.cpp ${SRC}/fuzz/*.hpp)
   foreach(f IN LISTS cxx)
     execute_process(COMMAND ${CLANG_FORMAT} --dry-run -Werror --style=file ${f} RESULT_VARIABLE rc OUTPUT_QUIET
                     ERROR_VARIABLE out)
