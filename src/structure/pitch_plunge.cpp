@@ -100,7 +100,7 @@ const TableSchema& pitch_plunge_schema() {
               .range(1e-12, 1e4)
               .in("b^2"),
           number("omega_ratio", d.omega_ratio, "omega_h / omega_alpha").range(1e-6, 1e6),
-          number("mass_ratio", d.mass_ratio, "m / (kPi rho_inf b^2)").range(1e-6, 1e9),
+          number("mass_ratio", d.mass_ratio, "m / (pi rho_inf b^2)").range(1e-6, 1e9),
           number("u_star", d.u_star, "U* = U / (b omega_alpha), the reference speed (U_ref)")
               .range(1e-9, 1e9)
               .computed_default("(required)"),
