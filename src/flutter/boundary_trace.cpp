@@ -98,6 +98,7 @@ FlowHistory first_point(const HopfModel& model, const TraceCase& t, const flow::
   nlohmann::json first_order;
   h = solve_flutter_point(hc, dyn, p, g, point_options(hc, hopf_options(hc, dyn, w0, p, k)), sopts, first_order);
   if (!h.converged) fail("the first point of the trace (M = {}) did not converge: {}", t.mach_start, h.message);
+  if (!hc.full_form) h.w = w0;  // the rest state on the flow; the full form has its own
   return s;
 }
 
@@ -244,10 +245,6 @@ void BranchTrace::first() {
   };
   const FlowHistory s = first_point(model_, t_, sopts_, run_, start_, p2, ahead);
   steady_target_ = s.steady_target;
-  if (!model_.hc.full_form) {  // the rest state on the flow (AeroelasticSystem::rest_state); the full form has its own
-    start_.w = s.wf;
-    start_.w.resize(md_.size(), 0.0);
-  }
   p_[0] = p2[0];
   p_[1] = p2[1];
   if (t_.arclength) {

@@ -26,12 +26,7 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
 double equilibrium_residual(const DynamicalSystem& sys, std::vector<double> p, const ContinuationOptions& o,
                             const Point& pt) {
   p[o.k_lambda] = pt.lambda;
-  p[o.k_mu] = pt.mu;
-  std::vector<double> f(sys.size());
-  sys.rhs(pt.w.data(), p, f.data());
-  double m = 0.0;
-  for (double v : f) m = std::max(m, std::abs(v));
-  return m;
+  return detail::equilibrium_residual(sys, pt.w, std::move(p), o.k_mu, pt.mu);
 }
 
 }  // namespace

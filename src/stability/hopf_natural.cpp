@@ -9,18 +9,6 @@
 
 namespace aerohopf::stability {
 
-namespace {
-
-double max_residual(const DynamicalSystem& sys, const std::vector<double>& w, const std::vector<double>& p) {
-  std::vector<double> f(sys.size());
-  sys.rhs(w.data(), p, f.data());
-  double m = 0.0;
-  for (double x : f) m = std::max(m, std::abs(x));
-  return m;
-}
-
-}  // namespace
-
 // Within round-off of lambda_end counts as reaching it: equal steps that should end there (0.8285
 // + 15 x 0.0001 = 0.83) fall short by an ulp or two, which would leave a last step of 1e-16.
 double natural_lambda(const ContinuationOptions& o, double lambda, double dlambda) {
@@ -86,7 +74,7 @@ Outcome Tracer::natural_step(double ds) {
       std::string why;
       if (!o_.natural_equilibrium(NaturalStep{lambda, p, natural_next(lambda, ds)}, br_.points, g.w, why))
         return Outcome{false, {}, why};
-      h.equilibrium_tol = std::max(h.equilibrium_tol, 2.0 * max_residual(sys_, g.w, p));
+      h.equilibrium_tol = std::max(h.equilibrium_tol, 2.0 * equilibrium_residual(sys_, g.w, p, o_.k_mu, g.mu));
     }
     const HopfResult r = solve_hopf(sys_, p, HopfGuess{g.w, g.P1, g.P2, q, g.mu, g.omega}, h);
     Outcome out{r.converged, {}, r.message};

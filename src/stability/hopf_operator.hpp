@@ -101,4 +101,8 @@ class HopfOperator {
   double s_inv_[2][2] = {{0, 0}, {0, 0}};
 };
 
+/// ||R(w, p with p[k] = mu)||_inf: how far w is from an equilibrium.
+double equilibrium_residual(const DynamicalSystem& sys, const std::vector<double>& w, std::vector<double> p,
+                            std::size_t k, double mu);
+
 }  // namespace aerohopf::stability::detail

@@ -16,6 +16,20 @@ namespace aerohopf::stability {
 
 namespace sun = aerohopf::sundials;
 
+namespace detail {
+
+double equilibrium_residual(const DynamicalSystem& sys, const std::vector<double>& w, std::vector<double> p,
+                            std::size_t k, double mu) {
+  p[k] = mu;
+  std::vector<double> f(sys.size());
+  sys.rhs(w.data(), p, f.data());
+  double m = 0.0;
+  for (double x : f) m = std::max(m, std::abs(x));
+  return m;
+}
+
+}  // namespace detail
+
 HopfGuess make_hopf_guess(const RitzPair& pair, std::vector<double> w, double mu) {
   AEROHOPF_CHECK(pair.value.imag() > 0.0, "make_hopf_guess: eigenvalue {} + {}i needs Im > 0", pair.value.real(),
                  pair.value.imag());
@@ -50,16 +64,6 @@ struct Attempt {
   std::string label;
 };
 
-double equilibrium_residual(const DynamicalSystem& sys, const std::vector<double>& w, std::vector<double> p,
-                            std::size_t k, double mu) {
-  p[k] = mu;
-  std::vector<double> f(sys.size());
-  sys.rhs(w.data(), p, f.data());
-  double m = 0.0;
-  for (double x : f) m = std::max(m, std::abs(x));
-  return m;
-}
-
 // Post-convergence checks; returns an empty string if the point is a Hopf point.
 std::string verify(const DynamicalSystem& sys, const std::vector<double>& p, const HopfOptions& o, HopfResult& r) {
   if (!(std::abs(r.omega) > o.min_omega)) {
@@ -71,7 +75,7 @@ std::string verify(const DynamicalSystem& sys, const std::vector<double>& p, con
     for (double& x : r.P2) x = -x;
   }
   if (o.form == HopfForm::Reduced) {
-    const double e = equilibrium_residual(sys, r.w, p, o.k_mu, r.mu);
+    const double e = detail::equilibrium_residual(sys, r.w, p, o.k_mu, r.mu);
     if (e > o.equilibrium_tol) {
       return fmt::format(
           "||R(w0, {} = {:.6g})||_inf = {:.2e} > {:.1e}: w0 is not an equilibrium at the converged "
@@ -119,7 +123,7 @@ HopfResult solve_hopf(const DynamicalSystem& sys, const std::vector<double>& p, 
   check_input(sys, p, guess, options);
   HopfResult out;
   if (options.form == HopfForm::Reduced) {
-    const double e = equilibrium_residual(sys, guess.w, p, options.k_mu, guess.mu);
+    const double e = detail::equilibrium_residual(sys, guess.w, p, options.k_mu, guess.mu);
     if (e > options.equilibrium_tol) {
       out.message = fmt::format(
           "solve_hopf: the reduced form needs w0 to be an equilibrium for every {}, but ||R(w0, {})||_inf = {:.2e} > "
